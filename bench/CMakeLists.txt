@@ -1,0 +1,11 @@
+find_package(benchmark REQUIRED)
+
+# One Google Benchmark executable per stage that has a <stage>_bench.cpp here.
+foreach(stage frame kinematics collision fea evaluate)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}_bench.cpp AND TARGET pipegrasp_${stage})
+    add_executable(${stage}_bench ${stage}_bench.cpp)
+    target_link_libraries(${stage}_bench PRIVATE pipegrasp_${stage} benchmark::benchmark
+                          pipegrasp_warnings)
+    target_compile_definitions(${stage}_bench PRIVATE PIPEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()

@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; main() maps errors to exit statuses:
+// InputError → 2 (bad input, message on stderr), any other exception → 1 (internal error).
+
+#include <CLI/CLI.hpp>
+
+namespace pipegrasp::cli {
+
+void add_validate_command(CLI::App& app);
+
+}  // namespace pipegrasp::cli

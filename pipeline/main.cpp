@@ -1,0 +1,34 @@
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "core/input_error.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 1;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pipegrasp: grasp pose optimisation for robotic pipe-assembly cells", "pipegrasp"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pipegrasp 0.1.0");
+  pipegrasp::cli::add_validate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  } catch (const pipegrasp::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "pipegrasp: internal error: " << e.what() << '\n';
+    return kExitInternal;
+  }
+  return 0;
+}

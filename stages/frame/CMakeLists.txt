@@ -1,0 +1,2 @@
+add_library(pipegrasp_frame STATIC pipe_frame.cpp)
+target_link_libraries(pipegrasp_frame PUBLIC pipegrasp_core PRIVATE pipegrasp_warnings)

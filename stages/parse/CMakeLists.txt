@@ -1,0 +1,2 @@
+add_library(pipegrasp_parse STATIC order.cpp)
+target_link_libraries(pipegrasp_parse PUBLIC pipegrasp_frame pipegrasp_core PRIVATE pipegrasp_warnings)

@@ -1,0 +1,134 @@
+#include "parse/order.hpp"
+
+#include <cstdlib>
+
+#include "core/pose.hpp"
+#include "core/safe_path.hpp"
+
+namespace pipegrasp::parse {
+namespace {
+
+frame::Origin origin_of(const Field& field) { return {field.location(), field.path()}; }
+
+frame::PipeFrame read_pipe(const Field& pipe) {
+  frame::PipeSpec spec;
+  spec.origin = origin_of(pipe);
+  const Field materials = pipe["materials"];
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const Field m = materials[i];
+    spec.materials.push_back({m["name"].as_string(), m["density_kg_m3"].as_double(),
+                              m["youngs_modulus_gpa"].as_double() * 1e9,
+                              m["shear_modulus_gpa"].as_double() * 1e9});
+    spec.material_origins.push_back(origin_of(m));
+  }
+  const Field nodes = pipe["nodes"];
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Field n = nodes[i];
+    spec.nodes.push_back({n["id"].as_string(), read_point_mm(n["xyz_mm"])});
+    spec.node_origins.push_back(origin_of(n));
+  }
+  const Field sections = pipe["sections"];
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const Field s = sections[i];
+    spec.sections.push_back({s["id"].as_string(), s["from"].as_string(), s["to"].as_string(),
+                             s["od_mm"].as_double() / 1000.0, s["id_mm"].as_double() / 1000.0,
+                             s["material"].as_string(), origin_of(s)});
+  }
+  return frame::PipeFrame::build(spec);
+}
+
+double ahp_entry(const Field& entry) {
+  if (scalar_kind(entry.node()) != ScalarKind::string) return entry.as_double();
+  const std::string text = entry.as_string();
+  const auto slash = text.find('/');
+  const double numerator = std::strtod(text.substr(0, slash).c_str(), nullptr);
+  const double denominator = std::strtod(text.substr(slash + 1).c_str(), nullptr);
+  if (!(numerator > 0) || !(denominator > 0)) entry.fail("expected a positive fraction, got '" + text + "'");
+  return numerator / denominator;
+}
+
+ObjectiveSettings read_objective(const Field& objective) {
+  ObjectiveSettings settings;
+  if (objective.has("weights")) {
+    const Field w = objective["weights"];
+    settings.weights = std::array<double, 3>{w["joint_motion"].as_double(),
+                                             w["deformation"].as_double(),
+                                             w["manipulability"].as_double()};
+    if ((*settings.weights)[0] + (*settings.weights)[1] + (*settings.weights)[2] <= 0) {
+      w.fail("expected at least one positive weight");
+    }
+  } else {
+    const Field m = objective["ahp"];
+    Eigen::Matrix3d matrix;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) matrix(r, c) = ahp_entry(m[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]);
+    }
+    settings.ahp = matrix;
+  }
+  return settings;
+}
+
+OptimiserSettings read_optimiser(const Field& o) {
+  OptimiserSettings s;
+  s.algorithm = o["algorithm"].as_string();
+  s.strategy = o["strategy"].as_string();
+  s.seed = static_cast<std::uint32_t>(o["seed"].as_int());
+  s.max_iterations = static_cast<int>(o["max_iterations"].as_int());
+  if (o.has("target_cost")) s.target_cost = o["target_cost"].as_double();
+  const Field b = o["bees"];
+  s.bees = {static_cast<int>(b["ns"].as_int()),  static_cast<int>(b["ne"].as_int()),
+            static_cast<int>(b["nb"].as_int()),  static_cast<int>(b["nre"].as_int()),
+            static_cast<int>(b["nrb"].as_int()), static_cast<int>(b["stlim"].as_int()),
+            b["neighbourhood"].as_double(),      b["shrink"].as_double()};
+  if (s.bees.ne > s.bees.nb) b["ne"].fail("expected ne <= nb (elite sites are among the best sites)");
+  if (s.bees.nb > s.bees.ns) b["nb"].fail("expected nb <= ns");
+  if (s.bees.ne * s.bees.nre + (s.bees.nb - s.bees.ne) * s.bees.nrb > s.bees.ns) {
+    b.fail("expected ne*nre + (nb-ne)*nrb <= ns: every iteration evaluates ns grasps");
+  }
+  s.ga = {static_cast<int>(o["ga"]["population"].as_int()), o["ga"]["mutation_rate"].as_double()};
+  s.pso = {static_cast<int>(o["pso"]["population"].as_int()), o["pso"]["connectivity"].as_double()};
+  return s;
+}
+
+}  // namespace
+
+Order read_order(const Document& doc, const std::filesystem::path& allowed_root) {
+  const Field root = root_field(doc);
+  Order order{.id = root["id"].as_string(),
+              .file = doc.file(),
+              .allowed_root = allowed_root,
+              .robot_file = resolve_reference(root["robot"], allowed_root),
+              .cell_file = resolve_reference(root["cell"], allowed_root),
+              .pipe = read_pipe(root["pipe"]),
+              .trajectory = {},
+              .grid = {root["grid"]["len_step_mm"].as_double(),
+                       root["grid"]["phi_step_deg"].as_double()},
+              .objective = read_objective(root["objective"]),
+              .optimiser = read_optimiser(root["optimiser"]),
+              .collision = {root["collision"]["safety_distance_mm"].as_double() / 1000.0,
+                            deg_to_rad(root["collision"]["max_joint_step_deg"].as_double())},
+              .fea = {root["fea"]["max_element_mm"].as_double() / 1000.0},
+              .approach = {root["approach"]["distance_mm"].as_double() / 1000.0,
+                           root["approach"]["checked"].as_bool()},
+              .export_formats = {}};
+  const Field trajectory = root["trajectory"];
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    order.trajectory.push_back(read_pose(trajectory[i]));
+  }
+  const Field formats = root["export"];
+  for (std::size_t i = 0; i < formats.size(); ++i) {
+    const std::string format = formats[i].as_string();
+    for (const auto& seen : order.export_formats) {
+      if (seen == format) formats[i].fail("export format '" + format + "' is listed twice");
+    }
+    order.export_formats.push_back(format);
+  }
+  return order;
+}
+
+Order load_order(const std::filesystem::path& file, const std::filesystem::path& explicit_root) {
+  const Document doc = Document::load(file, "order");
+  return read_order(doc, allowed_root_for(file, explicit_root));
+}
+
+}  // namespace pipegrasp::parse

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# pipegrasp_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests in CTest.
+function(pipegrasp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main pipegrasp_warnings)
+  target_compile_definitions(${name} PRIVATE PIPEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             PIPEGRASP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(dir core frame parse kinematics collision fea evaluate optimise export cache cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+pipegrasp_add_test(frame_tests SOURCES pipe_frame_test.cpp LIBS pipegrasp_frame)
