@@ -1,0 +1,158 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: robot.schema.yaml
+title: A pipegrasp robot
+description: >-
+  A 6-axis arm with a two-finger gripper: the URDF that gives its chain, joint limits, velocity
+  limits and link collision geometry; where it is mounted; the flange-to-TCP transform and the
+  gripper's collision shapes; the analytic IK model that must reproduce the URDF chain; and the
+  controller's joint conventions for the exporters. Lengths in millimetres and angles in degrees
+  wherever a field name says so.
+type: object
+additionalProperties: false
+required: [name, urdf, base_link, tip_link, mounting, flange_to_tcp, gripper, ik, controller]
+properties:
+  name: {$ref: "common.schema.yaml#/$defs/name"}
+  description: {type: string, maxLength: 4096}
+  urdf:
+    description: "the URDF file, relative to this file"
+    $ref: "common.schema.yaml#/$defs/file_reference"
+  base_link:
+    description: "the URDF link the chain starts at (the analytic model's base frame)"
+    type: string
+    minLength: 1
+    maxLength: 256
+  tip_link:
+    description: "the URDF link the chain ends at: the flange, z out of it (the analytic model's end frame)"
+    type: string
+    minLength: 1
+    maxLength: 256
+  mounting:
+    description: >-
+      the base link's pose relative to the cell's robot mount (the rail carriage plate); an
+      overhead robot hangs with its base turned 180 degrees about x
+    $ref: "common.schema.yaml#/$defs/pose"
+  flange_to_tcp:
+    description: "the TCP in the tip link frame: z the approach, y the direction the fingers close"
+    $ref: "common.schema.yaml#/$defs/pose"
+  gripper:
+    type: object
+    additionalProperties: false
+    required: [collision]
+    properties:
+      description: {type: string, maxLength: 4096}
+      collision:
+        description: "the gripper's collision shapes, poses in the tip link (flange) frame"
+        type: array
+        minItems: 1
+        maxItems: 64
+        items: {$ref: "#/$defs/primitive"}
+  ik:
+    type: object
+    additionalProperties: false
+    required: [model]
+    properties:
+      model:
+        description: "opw: ortho-parallel arm with spherical wrist; ur: Universal Robots DH chain"
+        enum: [opw, ur]
+      opw:
+        description: "OPW parameters (Brandstoetter et al. 2014); required when model is opw"
+        type: object
+        additionalProperties: false
+        required: [a1_mm, a2_mm, b_mm, c1_mm, c2_mm, c3_mm, c4_mm]
+        properties:
+          a1_mm: {$ref: "#/$defs/length_mm"}
+          a2_mm: {$ref: "#/$defs/length_mm"}
+          b_mm: {$ref: "#/$defs/length_mm"}
+          c1_mm: {$ref: "#/$defs/length_mm"}
+          c2_mm: {$ref: "#/$defs/length_mm"}
+          c3_mm: {$ref: "#/$defs/length_mm"}
+          c4_mm: {$ref: "#/$defs/length_mm"}
+      ur:
+        description: "UR standard DH lengths; required when model is ur"
+        type: object
+        additionalProperties: false
+        required: [d1_mm, a2_mm, a3_mm, d4_mm, d5_mm, d6_mm]
+        properties:
+          d1_mm: {$ref: "#/$defs/length_mm"}
+          a2_mm: {$ref: "#/$defs/length_mm"}
+          a3_mm: {$ref: "#/$defs/length_mm"}
+          d4_mm: {$ref: "#/$defs/length_mm"}
+          d5_mm: {$ref: "#/$defs/length_mm"}
+          d6_mm: {$ref: "#/$defs/length_mm"}
+      joint_signs:
+        description: "the model's angle is sign * q - offset, q the URDF joint value"
+        type: array
+        items: {enum: [-1, 1]}
+        minItems: 6
+        maxItems: 6
+        default: [1, 1, 1, 1, 1, 1]
+      joint_offsets_deg:
+        type: array
+        items: {type: number, minimum: -360, maximum: 360}
+        minItems: 6
+        maxItems: 6
+        default: [0, 0, 0, 0, 0, 0]
+  controller:
+    description: "controller joint angle = sign * q + offset; used by the exporters only"
+    type: object
+    additionalProperties: false
+    required: [vendor, gripper_output]
+    properties:
+      vendor: {enum: [abb, kuka, ur]}
+      joint_signs:
+        type: array
+        items: {enum: [-1, 1]}
+        minItems: 6
+        maxItems: 6
+        default: [1, 1, 1, 1, 1, 1]
+      joint_offsets_deg:
+        type: array
+        items: {type: number, minimum: -360, maximum: 360}
+        minItems: 6
+        maxItems: 6
+        default: [0, 0, 0, 0, 0, 0]
+      gripper_output:
+        description: "the digital output that closes the gripper"
+        type: integer
+        minimum: 0
+        maximum: 4096
+$defs:
+  length_mm:
+    type: number
+    minimum: -100000
+    maximum: 100000
+  primitive:
+    description: "one collision shape: exactly one of box, cylinder (axis along the pose's z) or sphere, centred on its pose"
+    type: object
+    additionalProperties: false
+    required: [name, pose]
+    properties:
+      name: {$ref: "common.schema.yaml#/$defs/name"}
+      pose: {$ref: "common.schema.yaml#/$defs/pose"}
+      box:
+        type: object
+        additionalProperties: false
+        required: [size_mm]
+        properties:
+          size_mm:
+            type: array
+            items: {type: number, exclusiveMinimum: 0, maximum: 100000}
+            minItems: 3
+            maxItems: 3
+      cylinder:
+        type: object
+        additionalProperties: false
+        required: [radius_mm, length_mm]
+        properties:
+          radius_mm: {$ref: "common.schema.yaml#/$defs/positive_length_mm"}
+          length_mm: {$ref: "common.schema.yaml#/$defs/positive_length_mm"}
+      sphere:
+        type: object
+        additionalProperties: false
+        required: [radius_mm]
+        properties:
+          radius_mm: {$ref: "common.schema.yaml#/$defs/positive_length_mm"}
+    oneOf:
+      - {description: "box", required: [box]}
+      - {description: "cylinder", required: [cylinder]}
+      - {description: "sphere", required: [sphere]}

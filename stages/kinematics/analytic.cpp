@@ -1,0 +1,237 @@
+#include "kinematics/analytic.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipegrasp::kinematics {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+// Arguments of acos/sqrt that overshoot their domain by less than this (relative) are rounding
+// at the reach boundary and are clamped; larger overshoots mean the pose is out of reach.
+constexpr double kDomainTolerance = 1e-12;
+// Below this the wrist axes 4 and 6 are aligned to machine precision; the split of the rotation
+// between them is then arbitrary and θ4 = 0 makes the result deterministic.
+constexpr double kWristSingular = 1e-12;
+
+Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
+Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
+
+// Clamps x into [−1, 1] when it overshoots by rounding only; returns false when out of domain.
+bool clamp_unit(double& x) {
+  if (!(std::fabs(x) <= 1.0 + kDomainTolerance)) return false;  // also rejects NaN
+  if (x > 1.0) x = 1.0;
+  if (x < -1.0) x = -1.0;
+  return true;
+}
+
+void emit(const AnalyticModel& m, const double (&theta)[kDof], AnalyticSolutions& out) {
+  Joints q;
+  for (int i = 0; i < kDof; ++i) {
+    q[i] = wrap_to_pi((theta[i] + m.offset[i]) * m.sign[i]);
+    if (!std::isfinite(q[i])) return;
+  }
+  if (out.count < AnalyticSolutions::kCapacity) out.q[out.count++] = q;
+}
+
+// ----- OPW ----------------------------------------------------------------------------------
+
+Eigen::Isometry3d opw_forward(const OpwParameters& p, const double (&t)[kDof]) {
+  const Eigen::Vector3d u =
+      rot_y(t[1]) * (Eigen::Vector3d(0, 0, p.c2) + rot_y(t[2]) * Eigen::Vector3d(p.a2, 0, p.c3));
+  const Eigen::Vector3d wrist = rot_z(t[0]) * (Eigen::Vector3d(p.a1, p.b, p.c1) + u);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = rot_z(t[0]) * rot_y(t[1] + t[2]) * rot_z(t[3]) * rot_y(t[4]) * rot_z(t[5]);
+  pose.translation() = wrist + p.c4 * pose.linear().col(2);
+  return pose;
+}
+
+// Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3).
+void opw_wrist(const AnalyticModel& m, double t1, double t2, double t3, const Eigen::Matrix3d& r,
+               AnalyticSolutions& out) {
+  const double c1 = std::cos(t1), s1 = std::sin(t1);
+  const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
+  Eigen::Matrix3d r0c;
+  r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
+  const Eigen::Matrix3d w = r0c.transpose() * r;
+  const double s5 = std::sqrt(w(0, 2) * w(0, 2) + w(1, 2) * w(1, 2));
+  const double t5 = std::atan2(s5, w(2, 2));
+  const double t4 = s5 > kWristSingular ? std::atan2(w(1, 2), w(0, 2)) : 0.0;
+  // θ6 from the residual Rz(θ6) = Ry(−θ5) Rz(−θ4) R_ce rather than from w(2,0), w(2,1): near the
+  // singularity θ4 is ill-conditioned, and the residual makes θ6 absorb its error exactly.
+  const double c4 = std::cos(t4), s4 = std::sin(t4);
+  const double norm5 = std::sqrt(s5 * s5 + w(2, 2) * w(2, 2));
+  const double c5 = w(2, 2) / norm5, sn5 = s5 / norm5;
+  const double t6 =
+      std::atan2(-s4 * w(0, 0) + c4 * w(1, 0), c5 * (c4 * w(0, 0) + s4 * w(1, 0)) - sn5 * w(2, 0));
+  const double a[kDof] = {t1, t2, t3, t4, t5, t6};
+  emit(m, a, out);
+  // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
+  const double b[kDof] = {t1, t2, t3, t4 + kPi, -t5, t6 + kPi};
+  emit(m, b, out);
+}
+
+void opw_inverse(const AnalyticModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+  const OpwParameters& p = m.opw;
+  const Eigen::Matrix3d& r = pose.linear();
+  const Eigen::Vector3d c = pose.translation() - p.c4 * r.col(2);  // wrist centre
+  double n2 = c.x() * c.x() + c.y() * c.y() - p.b * p.b;
+  if (n2 < 0.0) {
+    if (n2 < -kDomainTolerance * std::max(1.0, p.b * p.b)) return;
+    n2 = 0.0;
+  }
+  const double n = std::sqrt(n2);
+  const double phi = std::atan2(c.y(), c.x());
+  // Branch i: the arm plane faces the wrist centre; branch ii: it reaches over backwards.
+  const double theta1[2] = {phi - std::atan2(p.b, n), phi - std::atan2(p.b, -n)};
+  const double ux[2] = {n - p.a1, -n - p.a1};
+  const double uz = c.z() - p.c1;
+  const double k2 = p.a2 * p.a2 + p.c3 * p.c3;
+  const double k = std::sqrt(k2);
+  const double psi3 = std::atan2(p.a2, p.c3);
+  for (int i = 0; i < 2; ++i) {
+    const double s2 = ux[i] * ux[i] + uz * uz;
+    double cos_delta = (s2 - p.c2 * p.c2 - k2) / (2.0 * p.c2 * k);
+    if (!clamp_unit(cos_delta)) continue;
+    const double d = std::acos(cos_delta);
+    const double reach_angle = std::atan2(ux[i], uz);
+    for (const double delta : {d, -d}) {
+      const double t3 = delta - psi3;
+      const double t2 = reach_angle - std::atan2(k * std::sin(delta), p.c2 + k * std::cos(delta));
+      opw_wrist(m, theta1[i], t2, t3, r, out);
+    }
+  }
+}
+
+// ----- UR -----------------------------------------------------------------------------------
+
+// Standard DH: Rz(θ) Tz(d) Tx(a) Rx(α), with cos α and sin α given exactly.
+Eigen::Isometry3d dh(double theta, double d, double a, double cos_alpha, double sin_alpha) {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() << ct, -st * cos_alpha, st * sin_alpha, st, ct * cos_alpha, -ct * sin_alpha, 0.0,
+      sin_alpha, cos_alpha;
+  t.translation() << a * ct, a * st, d;
+  return t;
+}
+
+struct UrLink {
+  double d, a, cos_alpha, sin_alpha;
+};
+
+std::array<UrLink, kDof> ur_links(const UrParameters& p) {
+  return {{{p.d1, 0.0, 0.0, 1.0},
+           {0.0, p.a2, 1.0, 0.0},
+           {0.0, p.a3, 1.0, 0.0},
+           {p.d4, 0.0, 0.0, 1.0},
+           {p.d5, 0.0, 0.0, -1.0},
+           {p.d6, 0.0, 1.0, 0.0}}};
+}
+
+Eigen::Isometry3d ur_forward(const UrParameters& p, const double (&t)[kDof]) {
+  const auto links = ur_links(p);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < kDof; ++i) {
+    const UrLink& l = links[i];
+    pose = pose * dh(t[i], l.d, l.a, l.cos_alpha, l.sin_alpha);
+  }
+  return pose;
+}
+
+// At the UR wrist singularity (s5 = 0) axis 6 is parallel to axes 2–4, so θ6 is free but,
+// unlike in a spherical wrist, it moves the wrist-1 point: o4 = o5 − d5·z4 with
+// z4 = −s6·X − c6·Y. Pick θ6 so that o4 lands as near the middle of the 2R arm's reachable
+// annulus as the circle of radius d5 around o5 allows: a solution whenever one exists.
+double ur_singular_wrist(const UrParameters& p, double s1, double c1, const Eigen::Vector3d& p5,
+                         const Eigen::Matrix3d& r) {
+  const Eigen::Vector3d z1(s1, -c1, 0.0);
+  const Eigen::Vector3d w = p5 - Eigen::Vector3d(0.0, 0.0, p.d1) - p.d4 * z1;  // in the arm plane
+  const double reach_min = std::fabs(std::fabs(p.a2) - std::fabs(p.a3));
+  const double reach_max = std::fabs(p.a2) + std::fabs(p.a3);
+  const double distance = w.norm();
+  Eigen::Vector3d towards =
+      distance > 1e-12 ? Eigen::Vector3d(w / distance) : Eigen::Vector3d(-c1, -s1, 0.0);
+  const Eigen::Vector3d across = z1.cross(towards);
+  const double wanted =
+      std::clamp(0.5 * (reach_min + reach_max), std::fabs(distance - p.d5), distance + p.d5);
+  double cos_beta = distance > 1e-12 ? (distance * distance + p.d5 * p.d5 - wanted * wanted) /
+                                           (2.0 * distance * p.d5)
+                                     : 1.0;
+  cos_beta = std::clamp(cos_beta, -1.0, 1.0);
+  const double sin_beta = std::sqrt(1.0 - cos_beta * cos_beta);
+  const Eigen::Vector3d z4 = cos_beta * towards + sin_beta * across;
+  return std::atan2(-z4.dot(r.col(0)), -z4.dot(r.col(1)));
+}
+
+void ur_inverse(const AnalyticModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+  const UrParameters& p = m.ur;
+  const Eigen::Matrix3d& r = pose.linear();
+  const Eigen::Vector3d& pos = pose.translation();
+  // Origin of frame 5 lies d4 along axis 2 (z1 = (sin θ1, −cos θ1, 0)) from the base z axis.
+  const Eigen::Vector3d p5 = pos - p.d6 * r.col(2);
+  const double radius = std::sqrt(p5.x() * p5.x() + p5.y() * p5.y());
+  double ratio = radius > 0.0 ? p.d4 / radius : 2.0;
+  if (!clamp_unit(ratio)) return;
+  const double phi = std::atan2(p5.y(), p5.x());
+  const double psi = std::acos(ratio);
+  for (const double t1 : {phi + psi + 0.5 * kPi, phi - psi + 0.5 * kPi}) {
+    const double c1 = std::cos(t1), s1 = std::sin(t1);
+    // z1 expressed in frame 6 is (s5 c6, −s5 s6, c5). Reading θ5 from all three components with
+    // atan2 keeps it accurate at the wrist singularity, where acos(c5) would lose half the digits.
+    // (θ1 already satisfies z1 · TCP = d4 + d6 c5, so this c5 is the one the position needs.)
+    const double xz1 = r(0, 0) * s1 - r(1, 0) * c1;
+    const double yz1 = r(0, 1) * s1 - r(1, 1) * c1;
+    const double zz1 = r(0, 2) * s1 - r(1, 2) * c1;
+    const double a5 = std::atan2(std::sqrt(xz1 * xz1 + yz1 * yz1), zz1);
+    const Eigen::Isometry3d t01_inv = dh(t1, p.d1, 0.0, 0.0, 1.0).inverse(Eigen::Isometry);
+    const Eigen::Isometry3d t16 = t01_inv * pose;
+    for (const double t5 : {a5, -a5}) {
+      const double s5 = std::sin(t5);
+      const double t6 = std::fabs(s5) > kWristSingular
+                            ? std::atan2(-yz1 * (s5 > 0 ? 1.0 : -1.0), xz1 * (s5 > 0 ? 1.0 : -1.0))
+                            : ur_singular_wrist(p, s1, c1, p5, r);
+      const Eigen::Isometry3d t14 = t16 * dh(t6, p.d6, 0.0, 1.0, 0.0).inverse(Eigen::Isometry) *
+                                    dh(t5, p.d5, 0.0, 0.0, -1.0).inverse(Eigen::Isometry);
+      const double x = t14.translation().x(), y = t14.translation().y();
+      double cos3 = (x * x + y * y - p.a2 * p.a2 - p.a3 * p.a3) / (2.0 * p.a2 * p.a3);
+      if (!clamp_unit(cos3)) continue;
+      const double a3 = std::acos(cos3);
+      const double t234 = std::atan2(t14.linear()(1, 0), t14.linear()(0, 0));
+      for (const double t3 : {a3, -a3}) {
+        const double t2 =
+            std::atan2(y, x) - std::atan2(p.a3 * std::sin(t3), p.a2 + p.a3 * std::cos(t3));
+        const double t[kDof] = {t1, t2, t3, t234 - t2 - t3, t5, t6};
+        emit(m, t, out);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double wrap_to_pi(double angle) noexcept {
+  if (!std::isfinite(angle)) return angle;
+  while (angle > kPi) angle -= kTwoPi;
+  while (angle <= -kPi) angle += kTwoPi;
+  return angle;
+}
+
+Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const Joints& q) noexcept {
+  double theta[kDof];
+  for (int i = 0; i < kDof; ++i) theta[i] = model.sign[i] * q[i] - model.offset[i];
+  return model.kind == AnalyticModel::Kind::opw ? opw_forward(model.opw, theta)
+                                                : ur_forward(model.ur, theta);
+}
+
+void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
+                      AnalyticSolutions& out) noexcept {
+  out.count = 0;
+  if (model.kind == AnalyticModel::Kind::opw) {
+    opw_inverse(model, base_T_flange, out);
+  } else {
+    ur_inverse(model, base_T_flange, out);
+  }
+}
+
+}  // namespace pipegrasp::kinematics

@@ -1,0 +1,62 @@
+#pragma once
+// Closed-form kinematics of the two arm families pipegrasp ships: ortho-parallel arms with a
+// spherical wrist (OPW: Brandstötter, Angerer, Hofbaur 2014 — ABB, KUKA, Fanuc, …) and the
+// Universal Robots arms (DH chain with three parallel axes and no spherical wrist, Hawkins
+// 2013). The model is a plain parameter struct; forward and inverse are pure functions that
+// neither allocate nor throw, so one model can be shared by any number of threads.
+//
+// Frames: the model's base frame is the URDF base link, its end frame the URDF tip link (the
+// flange, z out of it). Joint values passed in and returned are the robot's (URDF) joint values
+// q; the model's own angles are θ_i = sign_i · q_i − offset_i (the opw_kinematics convention).
+
+#include <Eigen/Geometry>
+#include <array>
+
+#include "kinematics/types.hpp"
+
+namespace pipegrasp::kinematics {
+
+/// OPW geometry in metres. At θ = 0 the arm points straight up: axis 1 is the base z axis,
+/// axes 2 and 3 are parallel to y, axis 2 sits at (a1, b, c1), axis 3 c2 above it, the wrist
+/// centre a2 along x and c3 along z from axis 3, and the flange c4 beyond the wrist centre.
+struct OpwParameters {
+  double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+};
+
+/// UR standard DH lengths in metres (a1 = d2 = d3 = 0; α = π/2, 0, 0, π/2, −π/2, 0).
+struct UrParameters {
+  double d1 = 0, a2 = 0, a3 = 0, d4 = 0, d5 = 0, d6 = 0;
+};
+
+struct AnalyticModel {
+  enum class Kind { opw, ur };
+  Kind kind = Kind::opw;
+  OpwParameters opw;
+  UrParameters ur;
+  std::array<double, kDof> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
+  std::array<double, kDof> offset{};                ///< rad
+};
+
+/// Pose of the end frame (flange) in the model's base frame for joint values q. Any q is valid.
+Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const Joints& q) noexcept;
+
+/// The branches of one closed-form solve, before joint limits: at most 8 (4 arm × 2 wrist).
+struct AnalyticSolutions {
+  static constexpr int kCapacity = 8;
+  std::array<Joints, kCapacity> q{};
+  int count = 0;
+};
+
+/// Every branch of the closed form for the end-frame pose `base_T_flange` (a rigid transform).
+/// Guarantees: each returned q has finite values wrapped to (−π, π] and reproduces the pose up to
+/// rounding; branches whose pose is out of reach are dropped (an unreachable pose gives count 0);
+/// at a wrist singularity (θ5 = 0, or s5 = 0 for UR) the free wrist angle is set to 0 and the
+/// other absorbs the rotation, so no NaN arises. Branches are not deduplicated: at the shoulder
+/// and elbow singularities two branches may coincide. Joint limits are not applied.
+void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
+                      AnalyticSolutions& out) noexcept;
+
+/// Wraps an angle into (−π, π]. Meant for angles within a few turns of 0 (loop-based).
+double wrap_to_pi(double angle) noexcept;
+
+}  // namespace pipegrasp::kinematics

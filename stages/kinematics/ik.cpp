@@ -1,0 +1,147 @@
+#include "kinematics/ik.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace pipegrasp::kinematics {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+// Solutions this close outside a limit are rounding at the limit and are clamped onto it.
+constexpr double kLimitTolerance = 1e-12;
+// At most this many values 2π apart fit one joint: load refuses ranges wider than 6π.
+constexpr int kMaxTurnVariants = 4;
+
+double angular_distance(double a, double b) {
+  const double d = std::fabs(a - b);
+  return std::min(d, kTwoPi - d);  // a, b in (−π, π]
+}
+
+bool same_branch(const Joints& a, const Joints& b) {
+  for (std::size_t i = 0; i < kDof; ++i) {
+    if (angular_distance(a[i], b[i]) > kDuplicateTolerance) return false;
+  }
+  return true;
+}
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+Vector6d pose_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& actual) {
+  Vector6d e;
+  e.head<3>() = target.translation() - actual.translation();
+  const Eigen::AngleAxisd rotation(target.linear() * actual.linear().transpose());
+  e.tail<3>() = rotation.angle() * rotation.axis();
+  return e;
+}
+
+Joints clamp_to_limits(const Robot& robot, Joints q) {
+  for (std::size_t i = 0; i < kDof; ++i) {
+    const JointLimit& lim = robot.joints()[i].limit;
+    q[i] = std::clamp(q[i], lim.lower, lim.upper);
+  }
+  return q;
+}
+
+}  // namespace
+
+void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept {
+  out.count = 0;
+  out.truncated = false;
+  const Eigen::Isometry3d base_T_flange = robot.world_T_base().inverse(Eigen::Isometry) *
+                                          world_T_tcp *
+                                          robot.flange_T_tcp().inverse(Eigen::Isometry);
+  AnalyticSolutions raw;
+  analytic_inverse(robot.analytic_model(), base_T_flange, raw);
+
+  Joints distinct[AnalyticSolutions::kCapacity];
+  int distinct_count = 0;
+  for (int s = 0; s < raw.count; ++s) {
+    const Joints& branch = raw.q[static_cast<std::size_t>(s)];
+    bool duplicate = false;
+    for (int d = 0; d < distinct_count && !duplicate; ++d)
+      duplicate = same_branch(branch, distinct[d]);
+    if (duplicate) continue;
+    distinct[distinct_count++] = branch;
+
+    // Values of each joint that are this branch's angle plus a whole number of turns and lie
+    // within the limits (Descartes #193: dropping them loses reachable configurations).
+    double variants[kDof][kMaxTurnVariants];
+    int variant_count[kDof];
+    bool reachable = true;
+    for (std::size_t j = 0; j < kDof && reachable; ++j) {
+      const JointLimit& lim = robot.joints()[j].limit;
+      double value =
+          branch[j] + kTwoPi * std::ceil((lim.lower - kLimitTolerance - branch[j]) / kTwoPi);
+      int n = 0;
+      for (; value <= lim.upper + kLimitTolerance && n < kMaxTurnVariants; value += kTwoPi) {
+        variants[j][n++] = std::clamp(value, lim.lower, lim.upper);
+      }
+      variant_count[j] = n;
+      reachable = n > 0;
+    }
+    if (!reachable) continue;
+
+    int index[kDof] = {0, 0, 0, 0, 0, 0};
+    for (;;) {
+      if (out.count == IkSolutions::kCapacity) {
+        out.truncated = true;
+        return;
+      }
+      Joints& q = out.q[static_cast<std::size_t>(out.count++)];
+      for (std::size_t j = 0; j < kDof; ++j) q[j] = variants[j][index[j]];
+      int j = kDof - 1;
+      while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
+      if (j < 0) break;
+    }
+  }
+}
+
+std::optional<Joints> numeric_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
+                                 const Joints& seed, const NumericIkOptions& options) noexcept {
+  for (const double v : seed) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  Joints q = clamp_to_limits(robot, seed);
+  Jacobian jac;
+  Vector6d error = pose_error(world_T_tcp, robot.tcp_pose_and_jacobian(q, jac));
+  double cost = error.squaredNorm();
+  // Levenberg–Marquardt: the damping falls while steps succeed (towards Gauss–Newton, which
+  // converges quadratically near a regular solution) and rises when a step fails, which keeps
+  // steps bounded near singularities and at the joint limits.
+  double damping = 1e-4;
+  Jacobian trial_jac;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    if (error.head<3>().norm() <= options.position_tolerance &&
+        error.tail<3>().norm() <= options.orientation_tolerance) {
+      return q;
+    }
+    const Eigen::Matrix<double, kDof, kDof> normal =
+        jac.transpose() * jac + damping * Eigen::Matrix<double, kDof, kDof>::Identity();
+    const Eigen::Matrix<double, kDof, 1> step = normal.ldlt().solve(jac.transpose() * error);
+    Joints trial = q;
+    for (std::size_t i = 0; i < kDof; ++i) trial[i] += step[static_cast<Eigen::Index>(i)];
+    trial = clamp_to_limits(robot, trial);
+    const Vector6d trial_error =
+        pose_error(world_T_tcp, robot.tcp_pose_and_jacobian(trial, trial_jac));
+    const double trial_cost = trial_error.squaredNorm();
+    if (trial_cost < cost) {
+      q = trial;
+      jac = trial_jac;
+      error = trial_error;
+      cost = trial_cost;
+      damping = std::max(damping * 0.1, 1e-12);
+    } else {
+      damping *= 10.0;
+      if (damping > 1e8) break;  // no descent direction left: stuck at a limit or a minimum
+    }
+  }
+  if (error.head<3>().norm() <= options.position_tolerance &&
+      error.tail<3>().norm() <= options.orientation_tolerance) {
+    return q;
+  }
+  return std::nullopt;
+}
+
+}  // namespace pipegrasp::kinematics

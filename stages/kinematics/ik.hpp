@@ -1,0 +1,57 @@
+#pragma once
+// Inverse kinematics of a Robot at its TCP, in the world frame.
+//
+// solve_ik returns every configuration that reaches a pose within the joint limits — the IK
+// layer of one waypoint in the paper's §4.3 graph. numeric_ik is the single-solution
+// alternative the paper compares against in §6.2.4: it follows one branch from a seed (the
+// previous waypoint's configuration).
+//
+// Both are thread-safe on a shared Robot, write only into caller storage, and do not allocate.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+
+#include "kinematics/robot.hpp"
+
+namespace pipegrasp::kinematics {
+
+/// All IK solutions of one pose. Fixed capacity so that one buffer per worker thread serves
+/// every call. 512 holds the generic worst case of the shipped robots (UR10e: 8 branches × 2⁵
+/// turn variants = 256); the flag reports the degenerate cases beyond it.
+struct IkSolutions {
+  static constexpr int kCapacity = 512;
+  std::array<Joints, kCapacity> q;
+  int count = 0;
+  bool truncated = false;  ///< true when more solutions existed than kCapacity
+};
+
+/// Angular tolerance (rad, per joint, modulo 2π) under which two branches count as one.
+/// Singular poses make branches coincide only to about √ε ≈ 1.5e-8 rad, hence not tighter.
+inline constexpr double kDuplicateTolerance = 1e-6;
+
+/// Every configuration q within the joint limits with tcp_pose(q) = world_T_tcp.
+/// Expects a rigid world_T_tcp. Guarantees: each joint of each solution lies within its limits;
+/// every value 2πk apart that fits a joint's range is a separate solution (joints whose range
+/// exceeds 2π get several); branches that agree to kDuplicateTolerance are reported once;
+/// unreachable poses give count 0; no NaN. Order: analytic branch order, then the turn variants
+/// in increasing joint values (last joint fastest); the same input gives the same output.
+/// Accuracy: each solution reproduces the pose to about 1e-12 m / 1e-12 rad away from
+/// singularities and never worse than the analytic model's agreement with the URDF (1e-9).
+void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept;
+
+struct NumericIkOptions {
+  int max_iterations = 200;
+  double position_tolerance = 1e-10;     ///< m, at the TCP
+  double orientation_tolerance = 1e-10;  ///< rad
+};
+
+/// One configuration reaching world_T_tcp, found by Levenberg–Marquardt damped least squares
+/// from `seed`, each step projected onto the joint limits. Returns std::nullopt when it does not
+/// converge to the tolerances within max_iterations (unreachable pose, a pose reachable only
+/// outside the limits, or a seed on the wrong side of a singularity). The solution lies within
+/// the limits and is usually on the seed's branch, but that is not guaranteed.
+std::optional<Joints> numeric_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
+                                 const Joints& seed, const NumericIkOptions& options = {}) noexcept;
+
+}  // namespace pipegrasp::kinematics

@@ -1,0 +1,90 @@
+// The closed forms on their own: round trips of the pure functions, including an OPW arm with a
+// lateral offset b that no shipped robot has, and the eight branches of a generic pose.
+
+#include "kinematics/analytic.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/pose.hpp"
+#include "test_support.hpp"
+
+namespace pipegrasp::kinematics {
+namespace {
+
+// Round trip of random θ through forward and inverse; returns the smallest branch count seen.
+void expect_round_trip(const AnalyticModel& m, int expected_branches, const char* what) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  int with_all_branches = 0;
+  for (int n = 0; n < 5000; ++n) {
+    Joints q;
+    for (double& v : q) v = angle(rng);
+    const Eigen::Isometry3d pose = analytic_forward(m, q);
+    AnalyticSolutions sols;
+    analytic_inverse(m, pose, sols);
+    bool found = false;
+    for (int s = 0; s < sols.count; ++s) {
+      const Joints& x = sols.q[static_cast<std::size_t>(s)];
+      const Eigen::Isometry3d reached = analytic_forward(m, x);
+      ASSERT_LE(test::position_error(reached, pose), 1e-9) << what;
+      ASSERT_LE(test::rotation_error(reached, pose), 1e-9) << what;
+      double d = 0;
+      for (std::size_t i = 0; i < kDof; ++i) d = std::max(d, std::fabs(wrap_to_pi(x[i] - q[i])));
+      found = found || d < 1e-6;
+    }
+    EXPECT_TRUE(found) << what << " q = " << test::to_string(q);
+    with_all_branches += sols.count == expected_branches;
+  }
+  EXPECT_GT(with_all_branches, 0) << what;
+}
+
+TEST(kinematics, OpwWithLateralOffsetRoundTrip) {
+  AnalyticModel m;
+  m.kind = AnalyticModel::Kind::opw;
+  m.opw = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
+  m.sign = {1, -1, 1, -1, 1, 1};
+  m.offset = {0.2, -kPi / 2, 0.0, 0.1, 0.0, -0.3};
+  expect_round_trip(m, 8, "opw with b");
+}
+
+TEST(kinematics, UrClosedFormRoundTrip) {
+  AnalyticModel m;
+  m.kind = AnalyticModel::Kind::ur;
+  m.ur = {0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655};
+  expect_round_trip(m, 8, "ur10e");
+}
+
+TEST(kinematics, GenericPoseOfOpwRobotsHasEightBranches) {
+  for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+    const Robot& r = test::shipped(name);
+    const AnalyticModel& m = r.analytic_model();
+    // A pose in the middle of the workspace, wrist centre near the base so that both shoulder
+    // branches reach it, and the wrist well away from θ5 = 0.
+    Joints q{};
+    const double theta[kDof] = {0.3, -0.6, 1.8, 0.4, 0.8, -0.5};
+    for (std::size_t i = 0; i < kDof; ++i) q[i] = (theta[i] + m.offset[i]) * m.sign[i];
+    AnalyticSolutions sols;
+    analytic_inverse(m, analytic_forward(m, q), sols);
+    EXPECT_EQ(sols.count, 8) << name;
+    for (int a = 0; a < sols.count; ++a) {
+      for (int b = a + 1; b < sols.count; ++b) {
+        double d = 0;
+        for (std::size_t i = 0; i < kDof; ++i) {
+          d = std::max(d, std::fabs(wrap_to_pi(sols.q[static_cast<std::size_t>(a)][i] -
+                                               sols.q[static_cast<std::size_t>(b)][i])));
+        }
+        EXPECT_GT(d, 1e-3) << name << ": branches " << a << " and " << b << " coincide";
+      }
+    }
+  }
+}
+
+TEST(kinematics, WrapToPi) {
+  EXPECT_DOUBLE_EQ(wrap_to_pi(kPi), kPi);
+  EXPECT_DOUBLE_EQ(wrap_to_pi(-kPi), kPi);
+  EXPECT_NEAR(wrap_to_pi(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
+  EXPECT_NEAR(wrap_to_pi(-7.0), -7.0 + 2 * kPi, 1e-12);
+}
+
+}  // namespace
+}  // namespace pipegrasp::kinematics

@@ -1,0 +1,137 @@
+// The robot model: the shipped robot files load, FK, link poses and the Jacobian are consistent.
+
+#include "kinematics/robot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/pose.hpp"
+#include "test_support.hpp"
+
+namespace pipegrasp::kinematics {
+namespace {
+
+using test::shipped;
+
+TEST(kinematics, ShippedRobotsLoad) {
+  const Robot& abb = shipped("abb_irb2400_10");
+  EXPECT_EQ(abb.name(), "abb_irb2400_10");
+  EXPECT_EQ(abb.analytic_model().kind, AnalyticModel::Kind::opw);
+  EXPECT_EQ(abb.joints()[0].name, "joint_1");
+  EXPECT_EQ(abb.joints()[5].name, "joint_6");
+  EXPECT_NEAR(abb.joints()[5].limit.upper, 400.0 * kPi / 180.0, 1e-12);
+  ASSERT_EQ(abb.links().size(), 8u);  // base_link, link_1..link_6, tool0
+  EXPECT_EQ(abb.links().front().name, "base_link");
+  EXPECT_EQ(abb.links().back().name, "tool0");
+  EXPECT_EQ(abb.links()[1].collision.size(), 2u);
+  EXPECT_EQ(abb.links()[1].collision[0].name, "link_1/turret");
+  EXPECT_EQ(abb.links()[0].joint, -1);
+  EXPECT_EQ(abb.links()[7].joint, 5);
+  ASSERT_EQ(abb.gripper_collision().size(), 3u);
+  EXPECT_EQ(abb.gripper_collision()[0].name, "gripper_body");
+  EXPECT_EQ(abb.gripper_collision()[1].name, "finger_left");
+  EXPECT_NEAR(abb.gripper_collision()[1].pose.translation().y(), 0.0175, 1e-15);
+  EXPECT_EQ(abb.controller().vendor, ControllerConvention::Vendor::abb);
+  EXPECT_EQ(abb.controller().gripper_output, 1);
+  // Hanging from the rail: the base z axis points down in the world.
+  EXPECT_NEAR(abb.world_T_base().linear()(2, 2), -1.0, 1e-15);
+  EXPECT_NEAR(abb.flange_T_tcp().translation().z(), 0.165, 1e-15);
+
+  const Robot& kuka = shipped("kuka_kr6_r700_sixx");
+  EXPECT_EQ(kuka.analytic_model().sign[0], -1.0);
+  EXPECT_NEAR(kuka.analytic_model().offset[1], -kPi / 2, 1e-15);
+  EXPECT_EQ(kuka.controller().vendor, ControllerConvention::Vendor::kuka);
+
+  const Robot& ur = shipped("ur10e");
+  EXPECT_EQ(ur.analytic_model().kind, AnalyticModel::Kind::ur);
+  EXPECT_EQ(ur.joints()[2].name, "elbow_joint");
+  EXPECT_EQ(ur.controller().vendor, ControllerConvention::Vendor::ur);
+}
+
+TEST(kinematics, ZeroConfigurationOfTheAbbIsTheDataSheetPose) {
+  // Flange at x = a1 + c3 + c4 = 0.94 m, z = c1 + c2 − a2 = 1.455 m above the base, pointing
+  // forward; the robot hangs upside down, so in the world it is 1.455 m below the mount.
+  const Robot& abb = shipped("abb_irb2400_10");
+  const Eigen::Isometry3d flange = abb.flange_pose(Joints{});
+  EXPECT_NEAR(flange.translation().x(), 0.94, 1e-12);
+  EXPECT_NEAR(flange.translation().y(), 0.0, 1e-12);
+  EXPECT_NEAR(flange.translation().z(), -1.455, 1e-12);
+  EXPECT_NEAR(flange.linear().col(2).x(), 1.0, 1e-12);
+}
+
+TEST(kinematics, PlacedAtMovesEverythingWithTheMount) {
+  const Robot& abb = shipped("abb_irb2400_10");
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() << 2.0, 0.0, 2.25;
+  mount.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).matrix();
+  const Robot placed = abb.placed_at(mount);
+  const Joints q{0.1, 0.2, -0.3, 0.4, 0.5, 0.6};
+  EXPECT_LT(test::position_error(placed.tcp_pose(q), mount * abb.tcp_pose(q)), 1e-12);
+  EXPECT_LT(test::rotation_error(placed.tcp_pose(q), mount * abb.tcp_pose(q)), 1e-12);
+}
+
+class RobotTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  const Robot& robot() const { return shipped(GetParam()); }
+};
+
+TEST_P(RobotTest, LinkPosesAgreeWithFk) {
+  const Robot& r = robot();
+  std::mt19937_64 rng(11);
+  std::vector<Eigen::Isometry3d> poses(r.links().size());
+  for (int n = 0; n < 100; ++n) {
+    const Joints q = test::random_joints(r, rng);
+    r.link_poses(q, poses);
+    EXPECT_LT(test::position_error(poses.front(), r.world_T_base()), 1e-15);
+    EXPECT_LT(test::position_error(poses.back(), r.flange_pose(q)), 1e-12);
+    EXPECT_LT(test::rotation_error(poses.back(), r.flange_pose(q)), 1e-12);
+    EXPECT_LT(test::position_error(poses.back() * r.flange_T_tcp(), r.tcp_pose(q)), 1e-12);
+  }
+}
+
+TEST_P(RobotTest, ChainAgreesWithAnalyticModel) {
+  const Robot& r = robot();
+  std::mt19937_64 rng(12);
+  for (int n = 0; n < 1000; ++n) {
+    const Joints q = test::random_joints(r, rng);
+    const Eigen::Isometry3d a = analytic_forward(r.analytic_model(), q), c = r.chain_pose(q);
+    ASSERT_LT(test::position_error(a, c), 1e-12) << test::to_string(q);
+    ASSERT_LT(test::rotation_error(a, c), 1e-12) << test::to_string(q);
+  }
+}
+
+TEST_P(RobotTest, JacobianMatchesCentralDifferences) {
+  const Robot& r = robot();
+  std::mt19937_64 rng(13);
+  constexpr double h = 1e-6;
+  double worst = 0.0;
+  for (int n = 0; n < 500; ++n) {
+    const Joints q = test::random_joints(r, rng);
+    Jacobian jac;
+    r.jacobian(q, jac);
+    Jacobian both;
+    const Eigen::Isometry3d pose = r.tcp_pose_and_jacobian(q, both);
+    EXPECT_EQ(jac, both);
+    EXPECT_LT(test::position_error(pose, r.tcp_pose(q)), 1e-15);
+    for (std::size_t i = 0; i < kDof; ++i) {
+      Joints plus = q, minus = q;
+      plus[i] += h;
+      minus[i] -= h;
+      const Eigen::Isometry3d tp = r.tcp_pose(plus), tm = r.tcp_pose(minus);
+      const Eigen::Vector3d v = (tp.translation() - tm.translation()) / (2 * h);
+      const Eigen::AngleAxisd turn(tp.linear() * tm.linear().transpose());
+      const Eigen::Vector3d w = turn.angle() * turn.axis() / (2 * h);
+      const auto col = static_cast<Eigen::Index>(i);
+      worst = std::max(worst, (jac.block<3, 1>(0, col) - v).cwiseAbs().maxCoeff());
+      worst = std::max(worst, (jac.block<3, 1>(3, col) - w).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(kinematics, RobotTest,
+                         ::testing::Values("abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"));
+
+}  // namespace
+}  // namespace pipegrasp::kinematics
