@@ -1,0 +1,212 @@
+// Closed-form answers: Euler–Bernoulli cantilevers and an L-frame under their own weight, with
+// standard gravity. Consistent loads make the nodal values exact, so the tolerance is 1e-9.
+
+#include <gtest/gtest.h>
+
+#include "fea/deformation.hpp"
+#include "fea_test_util.hpp"
+
+namespace pipegrasp::fea {
+namespace {
+
+using test::kG;
+using test::rel_err;
+using test::Tube;
+
+constexpr double kTol = 1e-9;
+
+frame::PipeFrame cantilever() {
+  return test::make_pipe({{"A", {0, 0, 0}}, {"B", {400, 0, 0}}}, {{"A", "B"}});
+}
+
+TEST(FeaClosedForm, CantileverTransverseTipDeflectionAndSlope) {
+  const FeaModel model(cantilever());
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.0);
+  const Tube t(12, 10, test::copper());
+  const double w = t.w_per_g * kG, L = 0.4, EI = t.E * t.I;
+  const auto u = r.displacement(1, {0, 0, -kG});
+  EXPECT_LT(rel_err(u(2), -w * L * L * L * L / (8 * EI)), kTol);
+  EXPECT_NEAR(-u(2) * 1000.0, 0.167616256, 0.5e-9);  // the printed value, mm
+  // A downward tip on a +x cantilever is a positive rotation about y.
+  EXPECT_LT(rel_err(u(4), w * L * L * L / (6 * EI)), kTol);
+  EXPECT_LE(std::abs(u(0)) + std::abs(u(1)) + std::abs(u(3)) + std::abs(u(5)),
+            1e-12 * std::abs(u(2)));
+  // Gravity along y is the same bending turned about the axis.
+  const auto v = r.displacement(1, {0, -kG, 0});
+  EXPECT_LT(rel_err(v(1), -w * L * L * L * L / (8 * EI)), kTol);
+  EXPECT_LT(rel_err(v(5), -w * L * L * L / (6 * EI)), kTol);
+}
+
+TEST(FeaClosedForm, CantileverAxial) {
+  const FeaModel model(cantilever());
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.0);
+  const Tube t(12, 10, test::copper());
+  const double w = t.w_per_g * kG, L = 0.4;
+  const auto u = r.displacement(1, {-kG, 0, 0});
+  EXPECT_LT(rel_err(u(0), -w * L * L / (2 * t.E * t.A)), kTol);
+  EXPECT_LE(u.tail<5>().cwiseAbs().maxCoeff(), 1e-12 * std::abs(u(0)));
+}
+
+TEST(FeaClosedForm, CantileverClampedAtItsEndNode) {
+  const FeaModel model(cantilever());
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, model.section_length_m(0));  // len = L: clamp at B
+  EXPECT_EQ(r.model().clamped_node, 1);
+  const Tube t(12, 10, test::copper());
+  const double w = t.w_per_g * kG, L = 0.4, EI = t.E * t.I;
+  const auto u = r.displacement(0, {0, 0, -kG});
+  EXPECT_LT(rel_err(u(2), -w * L * L * L * L / (8 * EI)), kTol);
+  EXPECT_LT(rel_err(u(4), -w * L * L * L / (6 * EI)), kTol);  // mirrored slope
+  EXPECT_EQ(r.displacement(1, {0, 0, -kG}).norm(), 0.0);
+}
+
+TEST(FeaClosedForm, GraspInsideASectionMakesTwoCantilevers) {
+  const FeaModel model(cantilever());
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.15);
+  const Tube t(12, 10, test::copper());
+  const double w = t.w_per_g * kG, EI = t.E * t.I;
+  const double l1 = 0.15, l2 = 0.25;
+  EXPECT_LT(rel_err(r.displacement(0, {0, 0, -kG})(2), -w * l1 * l1 * l1 * l1 / (8 * EI)), kTol);
+  EXPECT_LT(rel_err(r.displacement(1, {0, 0, -kG})(2), -w * l2 * l2 * l2 * l2 / (8 * EI)), kTol);
+  EXPECT_NEAR(r.model().nodes[static_cast<std::size_t>(r.model().clamped_node)].x(), 0.15, 1e-15);
+}
+
+// L-frame clamped at its start: a = 300 mm along x, then b = 200 mm along y.
+struct LFrame {
+  double a = 0.3, b = 0.2;
+  Tube ta{12, 10, test::copper()}, tb{12, 10, test::copper()};
+  // Tip displacements (m) for gravity −z, −x, −y by hand: bending of both arms, b's weight
+  // and moment carried by a (bending and torsion), axial stretch.
+  double uz() const {
+    const double wa = ta.w_per_g * kG, wb = tb.w_per_g * kG;
+    const double EIa = ta.E * ta.I, EIb = tb.E * tb.I, GJa = ta.G * ta.J;
+    return -(wb * b * b * b * b / (8 * EIb) + wa * a * a * a * a / (8 * EIa) +
+             wb * b * a * a * a / (3 * EIa) + wb * a * b * b * b / (2 * GJa));
+  }
+  double ux() const {
+    const double wa = ta.w_per_g * kG, wb = tb.w_per_g * kG;
+    const double EIa = ta.E * ta.I, EIb = tb.E * tb.I, EAa = ta.E * ta.A;
+    return -(wa * a * a / (2 * EAa) + wb * b * a / EAa + wb * b * b * b * b / (8 * EIb) +
+             wb * a * b * b * b / (2 * EIa));
+  }
+  double uy() const {
+    const double wa = ta.w_per_g * kG, wb = tb.w_per_g * kG;
+    const double EIa = ta.E * ta.I, EAb = tb.E * tb.A;
+    return -(wa * a * a * a * a / (8 * EIa) + wb * b * a * a * a / (3 * EIa) +
+             wb * b * b / (2 * EAb));
+  }
+};
+
+frame::PipeFrame l_frame(test::TubeSection second = {"C", "T"},
+                         std::vector<frame::Material> materials = {test::copper()}) {
+  second.from = "C";
+  second.to = "T";
+  return test::make_pipe({{"O", {0, 0, 0}}, {"C", {300, 0, 0}}, {"T", {300, 200, 0}}},
+                         {{"O", "C"}, second}, std::move(materials));
+}
+
+TEST(FeaClosedForm, LFrameBendingAndTorsion) {
+  const FeaModel model(l_frame());
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.0);
+  const LFrame lf;
+  const int tip = 2;
+  EXPECT_LT(rel_err(r.displacement(tip, {0, 0, -kG})(2), lf.uz()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {-kG, 0, 0})(0), lf.ux()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {0, -kG, 0})(1), lf.uy()), kTol);
+  // The printed values (mm), to their printed digits.
+  EXPECT_NEAR(r.displacement(tip, {0, 0, -kG})(2) * 1000.0, -0.244222122, 0.5e-9);
+  EXPECT_NEAR(r.displacement(tip, {-kG, 0, 0})(0) * 1000.0, -0.073416, 0.5e-6);
+  EXPECT_NEAR(r.displacement(tip, {0, -kG, 0})(1) * 1000.0, -0.147335, 0.5e-6);
+}
+
+TEST(FeaClosedForm, DoublingOneSectionsModulusScalesItsTerms) {
+  frame::Material stiff = test::copper();
+  stiff.name = "stiff";
+  stiff.youngs_modulus_pa *= 2;
+  const FeaModel model(l_frame({"", "", 12, 10, "stiff"}, {test::copper(), stiff}));
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.0);
+  LFrame lf;
+  lf.tb = Tube(12, 10, stiff);
+  const int tip = 2;
+  EXPECT_LT(rel_err(r.displacement(tip, {0, 0, -kG})(2), lf.uz()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {-kG, 0, 0})(0), lf.ux()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {0, -kG, 0})(1), lf.uy()), kTol);
+  // Only arm b's bending term halves: the rest is carried by arm a.
+  const LFrame base;
+  const Tube t(12, 10, test::copper());
+  const double wb4 = t.w_per_g * kG * 0.2 * 0.2 * 0.2 * 0.2 / (8 * t.E * t.I);
+  EXPECT_LT(rel_err(lf.uz() - base.uz(), 0.5 * wb4), 1e-12);
+}
+
+TEST(FeaClosedForm, DoublingEveryModulusHalvesEveryDisplacement) {
+  frame::Material c2 = test::copper();
+  c2.youngs_modulus_pa *= 2;
+  c2.shear_modulus_pa *= 2;
+  const FeaModel m1(test::pipe1());
+  const FeaModel m2(test::make_pipe(
+      {{"N1", {0, 0, 0}},
+       {"N2", {200, 0, 0}},
+       {"N3", {200, 200, 0}},
+       {"N4", {200, 200, 150}},
+       {"N5", {400, 200, 150}},
+       {"N6", {200, -200, 150}},
+       {"N7", {200, -200, 250}}},
+      {{"N1", "N2"}, {"N2", "N3"}, {"N3", "N4"}, {"N4", "N5"}, {"N4", "N6"}, {"N6", "N7"}}, {c2}));
+  DeformationWorkspace w1, w2;
+  const Eigen::Vector3d g(1.0, -2.0, -9.0);
+  const auto u1 = w1.solve(m1, 3, 0.077).displacements(g);
+  const auto u2 = w2.solve(m2, 3, 0.077).displacements(g);
+  EXPECT_LE((u2 - 0.5 * u1).cwiseAbs().maxCoeff(), 1e-10 * u1.cwiseAbs().maxCoeff());
+}
+
+TEST(FeaClosedForm, CopperAndPvcWithTheirOwnDiameters) {
+  const FeaModel model(l_frame({"", "", 16, 12, "pvc"}, {test::copper(), test::pvc()}));
+  DeformationWorkspace ws;
+  const auto& r = ws.solve(model, 0, 0.0);
+  LFrame lf;
+  lf.tb = Tube(16, 12, test::pvc());
+  const int tip = 2;
+  EXPECT_LT(rel_err(r.displacement(tip, {0, 0, -kG})(2), lf.uz()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {-kG, 0, 0})(0), lf.ux()), kTol);
+  EXPECT_LT(rel_err(r.displacement(tip, {0, -kG, 0})(1), lf.uy()), kTol);
+}
+
+// T: arms of 200 (−x), 250 (+x) and 150 (+y) mm from junction J, gripped at J.
+frame::PipeFrame t_junction() {
+  return test::make_pipe(
+      {{"A", {-200, 0, 0}}, {"J", {0, 0, 0}}, {"B", {250, 0, 0}}, {"D", {0, 150, 0}}},
+      {{"A", "J"}, {"J", "B"}, {"J", "D"}});
+}
+
+TEST(FeaClosedForm, GraspAtATJunctionFromEverySection) {
+  const FeaModel model(t_junction());
+  const Tube t(12, 10, test::copper());
+  const double w = t.w_per_g * kG, EI = t.E * t.I;
+  const Eigen::Vector3d g(0, 0, -kG);
+  DeformationWorkspace ws;
+  // The same node reached as S1's end, S2's start and S3's start.
+  const std::pair<int, double> ways[] = {{0, model.section_length_m(0)}, {1, 0.0}, {2, 0.0}};
+  Eigen::Matrix<double, 6, Eigen::Dynamic> first;
+  for (const auto& [s, len] : ways) {
+    const auto& r = ws.solve(model, s, len);
+    EXPECT_EQ(r.model().clamped_node, 1);
+    // Each arm is a cantilever from the clamp.
+    EXPECT_LT(rel_err(r.displacement(0, g)(2), -w * std::pow(0.2, 4) / (8 * EI)), kTol);
+    EXPECT_LT(rel_err(r.displacement(2, g)(2), -w * std::pow(0.25, 4) / (8 * EI)), kTol);
+    EXPECT_LT(rel_err(r.displacement(3, g)(2), -w * std::pow(0.15, 4) / (8 * EI)), kTol);
+    const auto u = r.displacements(g);
+    if (first.size() == 0) {
+      first = u;
+    } else {
+      EXPECT_LE((u - first).cwiseAbs().maxCoeff(), 1e-12 * first.cwiseAbs().maxCoeff());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pipegrasp::fea
