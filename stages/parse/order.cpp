@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "core/pose.hpp"
+#include "parse/ahp.hpp"
 #include "core/safe_path.hpp"
 
 namespace pipegrasp::parse {
@@ -51,10 +52,9 @@ ObjectiveSettings read_objective(const Field& objective) {
   ObjectiveSettings settings;
   if (objective.has("weights")) {
     const Field w = objective["weights"];
-    settings.weights = std::array<double, 3>{w["joint_motion"].as_double(),
-                                             w["deformation"].as_double(),
-                                             w["manipulability"].as_double()};
-    if ((*settings.weights)[0] + (*settings.weights)[1] + (*settings.weights)[2] <= 0) {
+    settings.weights = {w["joint_motion"].as_double(), w["deformation"].as_double(),
+                        w["manipulability"].as_double()};
+    if (settings.weights[0] + settings.weights[1] + settings.weights[2] <= 0) {
       w.fail("expected at least one positive weight");
     }
   } else {
@@ -63,7 +63,11 @@ ObjectiveSettings read_objective(const Field& objective) {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) matrix(r, c) = ahp_entry(m[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]);
     }
+    AhpResult ahp;
+    if (const std::string problem = ahp_weights(matrix, ahp); !problem.empty()) m.fail(problem);
     settings.ahp = matrix;
+    settings.weights = {ahp.weights(0), ahp.weights(1), ahp.weights(2)};
+    settings.ahp_consistency_ratio = ahp.consistency_ratio;
   }
   return settings;
 }

@@ -21,11 +21,12 @@ struct GridSettings {
   double phi_step_deg = 1;
 };
 
-/// Either explicit weights (w1 joint motion, w2 deformation, w3 manipulability) or an AHP
-/// pairwise comparison matrix from which the evaluation stage derives them.
+/// The weights w1 (joint motion O1), w2 (deformation O2), w3 (manipulability O3): stated in
+/// the order, or derived from its AHP pairwise comparison matrix (see ahp.hpp).
 struct ObjectiveSettings {
-  std::optional<std::array<double, 3>> weights;
-  std::optional<Eigen::Matrix3d> ahp;
+  std::array<double, 3> weights{};
+  std::optional<Eigen::Matrix3d> ahp;  ///< the matrix, when the weights come from one
+  double ahp_consistency_ratio = 0;
 };
 
 struct BeesSettings {
