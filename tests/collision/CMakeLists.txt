@@ -1,0 +1,1 @@
+pipegrasp_add_test(collision_tests SOURCES collision_test.cpp cell_test.cpp LIBS pipegrasp_collision)
