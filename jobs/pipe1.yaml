@@ -3,7 +3,7 @@
 # the vertical, tilted 30 deg and moved 1.3 m along the container.
 id: pipe1-fiab
 description: "Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4."
-robot: robots/abb_irb2400.yaml
+robot: robots/abb_irb2400_10.yaml
 cell: cells/fiab.yaml
 pipe:
   materials:

@@ -3,7 +3,7 @@
 # the vertical, tilted 30 deg and moved 1.3 m along the container.
 id: pipe2-fiab
 description: "Paper Pipe2 (Fig. 11a): a five-section copper chain."
-robot: robots/abb_irb2400.yaml
+robot: robots/abb_irb2400_10.yaml
 cell: cells/fiab.yaml
 pipe:
   materials:

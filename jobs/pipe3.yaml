@@ -3,7 +3,7 @@
 # the vertical, tilted 30 deg and moved 1.3 m along the container.
 id: pipe3-fiab
 description: "Paper Pipe3 (Fig. 11b): eight copper sections with junctions at N2 and N4."
-robot: robots/abb_irb2400.yaml
+robot: robots/abb_irb2400_10.yaml
 cell: cells/fiab.yaml
 pipe:
   materials:
