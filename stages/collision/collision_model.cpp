@@ -214,6 +214,8 @@ struct CollisionWorkspace::State {
   int grasped_section = -1;
   bool pipe_attached = false;
 
+  std::vector<int> bisection_order;  // reused by segment_free
+
   // Scratch for the broadphase callback.
   int current_body = 0;
   Phase phase = Phase::carrying;
@@ -372,13 +374,28 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     largest = std::max(largest, std::fabs(q1[static_cast<std::size_t>(j)] - q0[static_cast<std::size_t>(j)]));
   }
   const int steps = std::max(1, static_cast<int>(std::ceil(largest / state_->model->settings.max_joint_step_rad - 1e-12)));
-  if (states_checked) *states_checked = steps - 1;
+  // Interior states coarse to fine (every 2^m-th state first, then the ones between): a
+  // collision between two free end states lies away from both ends more often than not, so a
+  // failing segment is usually found after a few states. Every state k/steps, 0 < k < steps,
+  // is checked exactly once.
+  auto& order = state_->bisection_order;
+  order.clear();
+  for (int stride = 1 << 30; stride >= 1; stride /= 2) {
+    if (stride >= steps) continue;
+    for (int k = stride; k < steps; k += 2 * stride) order.push_back(k);
+  }
+  int checked = 0;
   kinematics::Joints q;
-  for (int k = 1; k < steps; ++k) {
+  for (int k : order) {
+    ++checked;
     const double t = static_cast<double>(k) / steps;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + (q1[j] - q0[j]) * t;
-    if (!configuration_free(q, phase, contact)) return false;
+    if (!configuration_free(q, phase, contact)) {
+      if (states_checked) *states_checked = checked;
+      return false;
+    }
   }
+  if (states_checked) *states_checked = checked;
   return true;
 }
 

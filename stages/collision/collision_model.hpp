@@ -126,8 +126,8 @@ class CollisionWorkspace {
   bool configuration_free(const kinematics::Joints& q, Phase phase, Contact* contact = nullptr);
 
   /// True when every interior state of the joint-space motion q0 → q1 (at the model's
-  /// resolution) is free. `states_checked` (when given) receives the number of interior
-  /// states checked.
+  /// resolution) is free. States are visited coarse to fine and the check stops at the
+  /// first failing one; `states_checked` (when given) receives the number visited.
   bool segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1, Phase phase,
                     Contact* contact = nullptr, int* states_checked = nullptr);
 

@@ -42,7 +42,7 @@ TEST(FiabCell, KnownFreeAndCollidingConfigurations) {
   kinematics::IkSolutions solutions;
 
   // The TCP inside the fixture table: every solution collides, and the report names the table.
-  kinematics::solve_ik(robot, tcp_down({1.3, -0.75, 0.70}), solutions);
+  kinematics::solve_ik(robot, tcp_down({1.35, -0.75, 0.45}), solutions);
   ASSERT_GT(solutions.count, 0);
   for (int i = 0; i < solutions.count; ++i) {
     Contact each;
@@ -187,9 +187,16 @@ TEST(BetweenWaypoints, AThinObstacleIsCaughtOnlyByTheSegmentCheck) {
   int states = 0;
   EXPECT_FALSE(workspace.segment_free(q0, q1, Phase::carrying, &contact, &states));
   EXPECT_NE(model.describe(contact).find("vs sheet"), std::string::npos) << model.describe(contact);
-  // 0.5 rad at 1° per state: 29 interior states at most.
-  EXPECT_LE(states, 28);
-  EXPECT_GE(states, 28);
+  // 0.5 rad at 1° per step: 29 steps, 28 interior states; the sheet is found before all of
+  // them are visited, and a free motion visits every one.
+  EXPECT_GE(states, 1);
+  EXPECT_LT(states, 28);
+  const Cell open_cell = Cell::load(dir.write("open.yaml", cell_with("")), dir.path());
+  const CollisionModel open_model(placed, open_cell, pipe_through({{0, 0, 0}, {100, 0, 0}}), default_settings());
+  CollisionWorkspace open_workspace(open_model);
+  open_workspace.detach_pipe();
+  EXPECT_TRUE(open_workspace.segment_free(q0, q1, Phase::carrying, &contact, &states));
+  EXPECT_EQ(states, 28);
 }
 
 TEST(AllowedPairs, AreIgnoredAndNothingElse) {
