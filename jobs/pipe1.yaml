@@ -1,6 +1,6 @@
 # Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4.
 # Carried from the fixture table to the brazing jig: lifted 260 mm, turned 90 deg about
-# the vertical, tilted 30 deg and moved 1.3 m along the container.
+# the vertical, tilted 30 deg and moved 1.15 m along the container.
 id: pipe1-fiab
 description: "Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4."
 robot: robots/abb_irb2400_10.yaml
@@ -24,17 +24,17 @@ pipe:
     - {id: S5, from: N4, to: N6, od_mm: 12, id_mm: 10, material: copper}
     - {id: S6, from: N6, to: N7, od_mm: 12, id_mm: 10, material: copper}
 trajectory:
-  - {position_mm: [1130, -800, 846], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1130, -800, 966], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1130, -800, 1106], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1315.714, -585.714, 1107.429], rpy_deg: [0, 4.286, 12.857]}
-  - {position_mm: [1501.429, -371.429, 1108.857], rpy_deg: [0, 8.571, 25.714]}
-  - {position_mm: [1687.143, -157.143, 1110.286], rpy_deg: [0, 12.857, 38.571]}
-  - {position_mm: [1872.857, 57.143, 1111.714], rpy_deg: [0, 17.143, 51.429]}
-  - {position_mm: [2058.571, 271.429, 1113.143], rpy_deg: [0, 21.429, 64.286]}
-  - {position_mm: [2244.286, 485.714, 1114.571], rpy_deg: [0, 25.714, 77.143]}
-  - {position_mm: [2430, 700, 1116], rpy_deg: [0, 30, 90]}
-  - {position_mm: [2430, 700, 966], rpy_deg: [0, 30, 90]}
+  - {position_mm: [1200, -650, 616], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1200, -650, 746], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1200, -650, 876], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1392.857, -507.143, 874.571], rpy_deg: [0, 4.286, 12.857]}
+  - {position_mm: [1585.714, -364.286, 873.143], rpy_deg: [0, 8.571, 25.714]}
+  - {position_mm: [1778.571, -221.429, 871.714], rpy_deg: [0, 12.857, 38.571]}
+  - {position_mm: [1971.429, -78.571, 870.286], rpy_deg: [0, 17.143, 51.429]}
+  - {position_mm: [2164.286, 64.286, 868.857], rpy_deg: [0, 21.429, 64.286]}
+  - {position_mm: [2357.143, 207.143, 867.429], rpy_deg: [0, 25.714, 77.143]}
+  - {position_mm: [2550, 350, 866], rpy_deg: [0, 30, 90]}
+  - {position_mm: [2550, 350, 716], rpy_deg: [0, 30, 90]}
 grid: {len_step_mm: 1, phi_step_deg: 1}
 objective:
   ahp: [[1, 6, 2], ["1/6", 1, "1/4"], ["1/2", 4, 1]]

@@ -1,6 +1,6 @@
 # Paper Pipe3 (Fig. 11b): eight copper sections with junctions at N2 and N4.
 # Carried from the fixture table to the brazing jig: lifted 260 mm, turned 90 deg about
-# the vertical, tilted 30 deg and moved 1.3 m along the container.
+# the vertical, tilted 30 deg and moved 1.15 m along the container.
 id: pipe3-fiab
 description: "Paper Pipe3 (Fig. 11b): eight copper sections with junctions at N2 and N4."
 robot: robots/abb_irb2400_10.yaml
@@ -28,17 +28,17 @@ pipe:
     - {id: S7, from: N7, to: N8, od_mm: 12, id_mm: 10, material: copper}
     - {id: S8, from: N2, to: N9, od_mm: 12, id_mm: 10, material: copper}
 trajectory:
-  - {position_mm: [1130, -800, 896], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1130, -800, 1016], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1130, -800, 1156], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1315.714, -585.714, 1157.429], rpy_deg: [0, 4.286, 12.857]}
-  - {position_mm: [1501.429, -371.429, 1158.857], rpy_deg: [0, 8.571, 25.714]}
-  - {position_mm: [1687.143, -157.143, 1160.286], rpy_deg: [0, 12.857, 38.571]}
-  - {position_mm: [1872.857, 57.143, 1161.714], rpy_deg: [0, 17.143, 51.429]}
-  - {position_mm: [2058.571, 271.429, 1163.143], rpy_deg: [0, 21.429, 64.286]}
-  - {position_mm: [2244.286, 485.714, 1164.571], rpy_deg: [0, 25.714, 77.143]}
-  - {position_mm: [2430, 700, 1166], rpy_deg: [0, 30, 90]}
-  - {position_mm: [2430, 700, 1016], rpy_deg: [0, 30, 90]}
+  - {position_mm: [1200, -925, 666], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1200, -925, 796], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1200, -925, 926], rpy_deg: [0, 0, 0]}
+  - {position_mm: [1392.857, -742.857, 924.571], rpy_deg: [0, 4.286, 12.857]}
+  - {position_mm: [1585.714, -560.714, 923.143], rpy_deg: [0, 8.571, 25.714]}
+  - {position_mm: [1778.571, -378.571, 921.714], rpy_deg: [0, 12.857, 38.571]}
+  - {position_mm: [1971.429, -196.429, 920.286], rpy_deg: [0, 17.143, 51.429]}
+  - {position_mm: [2164.286, -14.286, 918.857], rpy_deg: [0, 21.429, 64.286]}
+  - {position_mm: [2357.143, 167.857, 917.429], rpy_deg: [0, 25.714, 77.143]}
+  - {position_mm: [2550, 350, 916], rpy_deg: [0, 30, 90]}
+  - {position_mm: [2550, 350, 766], rpy_deg: [0, 30, 90]}
 grid: {len_step_mm: 1, phi_step_deg: 1}
 objective:
   ahp: [[1, 6, 2], ["1/6", 1, "1/4"], ["1/2", 4, 1]]

@@ -16,9 +16,9 @@ gripper:
     Two-finger parallel gripper (Schunk PGN-plus 100 class) on a 20 mm adapter plate, with
     fingers closed on a pipe of up to 20 mm OD.
   collision:
-    - {name: gripper_body, box: {size_mm: [100, 140, 100]}, pose: {position_mm: [0, 0, 50], rpy_deg: [0, 0, 0]}}
-    - {name: finger_left, box: {size_mm: [20, 15, 80]}, pose: {position_mm: [0, 17.5, 140], rpy_deg: [0, 0, 0]}}
-    - {name: finger_right, box: {size_mm: [20, 15, 80]}, pose: {position_mm: [0, -17.5, 140], rpy_deg: [0, 0, 0]}}
+    - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
+    - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}
+    - {name: finger_right, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, -17.5, 135], rpy_deg: [0, 0, 0]}}
 ik:
   model: opw
   opw: {a1_mm: 25, a2_mm: -35, b_mm: 0, c1_mm: 400, c2_mm: 315, c3_mm: 365, c4_mm: 80}

@@ -172,8 +172,8 @@ TEST_F(Validate, TrajectoryTooShort) {
 }
 
 TEST_F(Validate, QuaternionNotUnit) {
-  EXPECT_HAS(refused(edited("{position_mm: [1130, -800, 846], rpy_deg: [0, 0, 0]}",
-                            "{position_mm: [1130, -800, 846], quaternion_wxyz: [1, 0.5, 0, 0]}")),
+  EXPECT_HAS(refused(edited("{position_mm: [1200, -650, 616], rpy_deg: [0, 0, 0]}",
+                            "{position_mm: [1200, -650, 616], quaternion_wxyz: [1, 0.5, 0, 0]}")),
              "trajectory[0].quaternion_wxyz: expected a unit quaternion (norm within 1e-6 of 1), got norm 1.11803399");
 }
 

@@ -42,8 +42,8 @@
   </link>
   <link name="link_4">
     <collision>
-      <origin xyz="0.40 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.07" length="0.56"/></geometry>
+      <origin xyz="0.37 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.065" length="0.50"/></geometry>
     </collision>
   </link>
   <link name="link_5">
