@@ -1,0 +1,4 @@
+add_library(pipegrasp_evaluate STATIC evaluator.cpp layered_path.cpp)
+target_link_libraries(pipegrasp_evaluate
+  PUBLIC pipegrasp_parse pipegrasp_collision pipegrasp_fea pipegrasp_kinematics pipegrasp_frame
+  PRIVATE pipegrasp_warnings)

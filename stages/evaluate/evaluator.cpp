@@ -1,0 +1,407 @@
+#include "evaluate/evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/pose.hpp"
+#include "evaluate/layered_path.hpp"
+
+namespace pipegrasp::evaluate {
+namespace {
+
+collision::Phase waypoint_phase(std::size_t i) {
+  return i == 0 ? collision::Phase::at_fixture : collision::Phase::carrying;
+}
+collision::Phase segment_phase(std::size_t i) {  // segment from waypoint i−1 to i
+  return i == 1 ? collision::Phase::leaving_fixture : collision::Phase::carrying;
+}
+
+double squared_distance(const kinematics::Joints& a, const kinematics::Joints& b) {
+  double sum = 0;
+  for (std::size_t j = 0; j < a.size(); ++j) sum += (a[j] - b[j]) * (a[j] - b[j]);
+  return sum;
+}
+
+enum EdgeStatus : std::uint8_t { kUnknown = 0, kPasses = 1, kFails = 2 };
+
+}  // namespace
+
+bool better(const GraspScore& a, const GraspScore& b) noexcept {
+  if (a.constraint_cost != b.constraint_cost) return a.constraint_cost < b.constraint_cost;
+  return a.feasible() && a.total < b.total;
+}
+
+Problem::Problem(const parse::Order& order, const kinematics::Robot& robot,
+                 const collision::Cell& cell)
+    : order_(order),
+      grid_(order.pipe, order.grid.len_step_mm, order.grid.phi_step_deg),
+      robot_(robot),
+      collision_(robot, cell, order.pipe,
+                 collision::CollisionSettings{order.collision.safety_distance_m,
+                                              order.collision.max_joint_step_rad,
+                                              collision::MarginMethod::inflated_shapes}),
+      fea_(order.pipe, fea::FeaSettings{order.fea.max_element_m,
+                                        Eigen::Vector3d(0, 0, -kStandardGravity)}) {
+  std::vector<Eigen::Matrix3d> orientations;
+  for (const auto& pose : order.trajectory) orientations.push_back(pose.linear());
+  deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));
+  for (std::size_t j = 0; j < home_.size(); ++j) {
+    const auto& limit = robot_.joints()[j].limit;
+    home_[j] = std::clamp(0.0, limit.lower, limit.upper);
+  }
+}
+
+struct EvaluationWorkspace::State {
+  const Problem* problem;
+  collision::CollisionWorkspace collision;
+  fea::DeformationWorkspace fea;
+  kinematics::IkSolutions ik;
+  std::vector<Eigen::Isometry3d> tcp;              // T_e,i
+  std::vector<Eigen::Vector3d> direction;          // u_i (zero: no translation)
+  std::vector<kinematics::Joints> candidates;      // IK solutions, all waypoints
+  std::vector<int> candidate_begin;
+  std::vector<kinematics::Joints> vertices;        // collision-free solutions
+  std::vector<int> layer_begin;
+  std::vector<double> alpha;                       // per vertex
+  std::vector<std::uint8_t> edges;                 // per layer pair, k_{i−1} × k_i
+  std::vector<std::size_t> edge_begin;
+  std::vector<int> path;
+  std::vector<kinematics::Joints> chosen;          // configuration per waypoint
+  std::vector<std::uint8_t> good;                  // single IK: waypoint usable
+  std::vector<std::uint8_t> reachable;
+  LayeredPathWorkspace path_workspace;
+  kinematics::Jacobian jacobian;
+
+  explicit State(const Problem& p) : problem(&p), collision(p.collision_model()) {
+    const std::size_t n = p.waypoint_count();
+    tcp.resize(n);
+    direction.resize(n);
+    candidate_begin.resize(n + 1);
+    layer_begin.resize(n + 1);
+    edge_begin.resize(n + 1);
+    path.resize(n);
+    chosen.resize(n);
+    good.resize(n);
+  }
+};
+
+EvaluationWorkspace::EvaluationWorkspace(const Problem& problem)
+    : state_(std::make_unique<State>(problem)) {}
+EvaluationWorkspace::~EvaluationWorkspace() = default;
+EvaluationWorkspace::EvaluationWorkspace(EvaluationWorkspace&&) noexcept = default;
+
+namespace {
+
+using State = EvaluationWorkspace::State;
+
+double force_manipulability(State& s, const kinematics::Joints& q, const Eigen::Vector3d& u) {
+  if (u.isZero()) return 0;
+  s.problem->robot().jacobian(q, s.jacobian);
+  const double along = (s.jacobian.topRows<3>().transpose() * u).squaredNorm();
+  return along > 0 ? 1.0 / std::sqrt(along) : kInfinity;
+}
+
+std::uint8_t& edge(State& s, std::size_t i, int u, int v) {
+  const int width = s.layer_begin[i + 1] - s.layer_begin[i];
+  return s.edges[s.edge_begin[i] + static_cast<std::size_t>(u * width + v)];
+}
+
+bool edge_passes(State& s, std::size_t i, int u, int v, collision::Contact* contact, int& checked) {
+  std::uint8_t& status = edge(s, i, u, v);
+  if (status == kUnknown) {
+    ++checked;
+    const auto& a = s.vertices[static_cast<std::size_t>(s.layer_begin[i - 1] + u)];
+    const auto& b = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + v)];
+    status = s.collision.segment_free(a, b, segment_phase(i), contact) ? kPasses : kFails;
+  }
+  return status == kPasses;
+}
+
+// Segments that every path must cross in collision: forward reachability through passing
+// edges; where it dies, the segment is cut and reachability restarts from the whole layer.
+int count_cut_segments(State& s, GraspReport* report, int& checked) {
+  const std::size_t n = s.problem->waypoint_count();
+  const auto& model = s.problem->collision_model();
+  s.reachable.assign(s.vertices.size(), 0);
+  for (int v = s.layer_begin[0]; v < s.layer_begin[1]; ++v) s.reachable[static_cast<std::size_t>(v)] = 1;
+  int cuts = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    bool any = false;
+    collision::Contact first_contact;
+    bool have_contact = false;
+    const int width_prev = s.layer_begin[i] - s.layer_begin[i - 1];
+    const int width = s.layer_begin[i + 1] - s.layer_begin[i];
+    for (int v = 0; v < width; ++v) {
+      for (int u = 0; u < width_prev; ++u) {
+        if (!s.reachable[static_cast<std::size_t>(s.layer_begin[i - 1] + u)]) continue;
+        collision::Contact contact;
+        if (edge_passes(s, i, u, v, &contact, checked)) {
+          s.reachable[static_cast<std::size_t>(s.layer_begin[i] + v)] = 1;
+          any = true;
+          break;
+        }
+        if (!have_contact && contact.body >= 0) {
+          first_contact = contact;
+          have_contact = true;
+        }
+      }
+    }
+    if (!any) {
+      ++cuts;
+      if (report) {
+        std::ostringstream text;
+        text << "segment " << i - 1 << "->" << i << ": "
+             << (have_contact ? model.describe(first_contact) : std::string("every motion collides"));
+        report->cut_segments.push_back(text.str());
+      }
+      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) s.reachable[static_cast<std::size_t>(v)] = 1;
+    }
+  }
+  return cuts;
+}
+
+void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
+  const Problem& p = *s.problem;
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
+  s.collision.attach_pipe(grasp_pose.inverse(), g.section);
+  const auto& trajectory = p.order().trajectory;
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    s.tcp[i] = trajectory[i] * grasp_pose;
+    s.direction[i] = Eigen::Vector3d::Zero();
+    if (i > 0) {
+      const Eigen::Vector3d travel = s.tcp[i].translation() - s.tcp[i - 1].translation();
+      if (travel.norm() >= 1e-6) s.direction[i] = travel.normalized();
+    }
+    if (report) {
+      report->waypoints[i].pipe_pose = trajectory[i];
+      report->waypoints[i].tcp_pose = s.tcp[i];
+    }
+  }
+}
+
+Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost,
+                           const std::vector<kinematics::Joints>& chosen, GraspReport* report) {
+  const Problem& p = *s.problem;
+  const auto& w = p.weights();
+  const frame::Grasp grasp = p.grid().grasp(g);
+  const fea::PositionDeformation& deformation = p.deformation_memo().get(grasp.section, grasp.len_m, s.fea);
+  Evaluation result;
+  result.score.constraint_cost = 0;
+  double o1 = 0, o3 = 0;
+  for (std::size_t i = 1; i < chosen.size(); ++i) {
+    o1 += squared_distance(chosen[i], chosen[i - 1]);
+    o3 += force_manipulability(s, chosen[i], s.direction[i]);
+  }
+  result.score.joint_motion = o1;
+  result.score.manipulability = o3;
+  result.score.deformation_mm = deformation.o2_mm;
+  result.score.total = path_cost + w[1] * deformation.o2_mm;
+  if (report) {
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      auto& wp = report->waypoints[i];
+      wp.joints = chosen[i];
+      wp.max_deformation_mm = deformation.max_deform_mm[i];
+      wp.force_manipulability = i > 0 ? force_manipulability(s, chosen[i], s.direction[i]) : 0.0;
+    }
+  }
+  return result;
+}
+
+Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* report) {
+  const Problem& p = *s.problem;
+  const std::size_t n = p.waypoint_count();
+  const auto& model = p.collision_model();
+  auto& chosen = s.chosen;
+  auto& good = s.good;
+  std::fill(good.begin(), good.end(), 0);
+  int cost = 0;
+  kinematics::Joints seed = p.home();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto q = kinematics::numeric_ik(p.robot(), s.tcp[i], seed);
+    WaypointReport* wp = report ? &report->waypoints[i] : nullptr;
+    if (!q) {
+      cost += 2;
+      if (wp) wp->status = WaypointStatus::unreachable;
+      continue;
+    }
+    seed = *q;
+    chosen[i] = *q;
+    if (wp) wp->ik_solutions = 1;
+    collision::Contact contact;
+    if (!s.collision.configuration_free(*q, waypoint_phase(i), &contact)) {
+      cost += 1;
+      if (wp) {
+        wp->status = WaypointStatus::colliding;
+        wp->contact = model.describe(contact);
+      }
+      continue;
+    }
+    if (wp) wp->free_solutions = 1;
+    good[i] = 1;
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!good[i - 1] || !good[i]) continue;
+    collision::Contact contact;
+    if (report) ++report->edges_checked;
+    if (!s.collision.segment_free(chosen[i - 1], chosen[i], segment_phase(i), &contact)) {
+      cost += 1;
+      if (report) {
+        report->cut_segments.push_back("segment " + std::to_string(i - 1) + "->" +
+                                       std::to_string(i) + ": " + model.describe(contact));
+      }
+    }
+  }
+  if (cost > 0) {
+    Evaluation result;
+    result.score.constraint_cost = cost;
+    if (report) report->score = result.score;
+    return result;
+  }
+  const auto& w = p.weights();
+  double path_cost = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    path_cost += w[0] * squared_distance(chosen[i], chosen[i - 1]) +
+                 w[2] * force_manipulability(s, chosen[i], s.direction[i]);
+  }
+  Evaluation result = finish_feasible(s, g, path_cost, chosen, report);
+  if (report) report->score = result.score;
+  return result;
+}
+
+}  // namespace
+
+Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
+                    const frame::GridGrasp& g, const EvaluationOptions& options,
+                    GraspReport* report) {
+  State& s = workspace.state();
+  const std::size_t n = problem.waypoint_count();
+  const auto& model = problem.collision_model();
+  if (report) {
+    *report = GraspReport{};
+    report->waypoints.resize(n);
+  }
+  fill_poses(s, g, report);
+  if (options.single_ik) return evaluate_single_ik(s, g, report);
+
+  // Reachability of every waypoint first: IK is cheap next to collision checks, and an
+  // unreachable waypoint settles feasibility before any of them.
+  int cost = 0;
+  s.candidates.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.candidate_begin[i] = static_cast<int>(s.candidates.size());
+    kinematics::solve_ik(problem.robot(), s.tcp[i], s.ik);
+    s.candidates.insert(s.candidates.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
+    if (s.ik.count == 0) cost += 2;
+    if (report) {
+      report->waypoints[i].ik_solutions = s.ik.count;
+      if (s.ik.count == 0) report->waypoints[i].status = WaypointStatus::unreachable;
+    }
+  }
+  s.candidate_begin[n] = static_cast<int>(s.candidates.size());
+
+  // Collision: all free solutions while the grasp may still be feasible; afterwards only
+  // whether one exists (unless a report wants them all).
+  s.vertices.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.layer_begin[i] = static_cast<int>(s.vertices.size());
+    const int begin = s.candidate_begin[i], end = s.candidate_begin[i + 1];
+    if (begin == end) continue;
+    int free = 0;
+    collision::Contact first_contact;
+    for (int c = begin; c < end; ++c) {
+      collision::Contact contact;
+      if (s.collision.configuration_free(s.candidates[static_cast<std::size_t>(c)], waypoint_phase(i),
+                                         free == 0 ? &first_contact : &contact)) {
+        ++free;
+        s.vertices.push_back(s.candidates[static_cast<std::size_t>(c)]);
+        if (cost > 0 && !report) break;
+      }
+    }
+    if (free == 0) cost += 1;
+    if (report) {
+      report->waypoints[i].free_solutions = free;
+      if (free == 0) {
+        report->waypoints[i].status = WaypointStatus::colliding;
+        report->waypoints[i].contact = model.describe(first_contact);
+      }
+    }
+  }
+  s.layer_begin[n] = static_cast<int>(s.vertices.size());
+  if (cost > 0) {
+    Evaluation result;
+    result.score.constraint_cost = cost;
+    if (report) report->score = result.score;
+    return result;
+  }
+
+  const auto& w = problem.weights();
+  s.alpha.resize(s.vertices.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
+      s.alpha[static_cast<std::size_t>(v)] =
+          i == 0 ? 0.0 : force_manipulability(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]);
+    }
+  }
+  std::size_t edge_count = 0;
+  s.edge_begin[0] = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    s.edge_begin[i] = edge_count;
+    edge_count += static_cast<std::size_t>(s.layer_begin[i] - s.layer_begin[i - 1]) *
+                  static_cast<std::size_t>(s.layer_begin[i + 1] - s.layer_begin[i]);
+  }
+  s.edges.assign(edge_count, kUnknown);
+
+  const std::span<const int> layers(s.layer_begin.data(), n + 1);
+  auto vertex_cost = [&](int i, int v) {
+    return w[2] * s.alpha[static_cast<std::size_t>(s.layer_begin[static_cast<std::size_t>(i)] + v)];
+  };
+  auto edge_cost = [&](int i, int u, int v) {
+    const auto ui = static_cast<std::size_t>(i);
+    return w[0] * squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
+                                   s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]);
+  };
+  auto usable = [&](int i, int u, int v) { return edge(s, static_cast<std::size_t>(i), u, v) != kFails; };
+
+  int checked = 0;
+  bool first_search = true;
+  double path_cost = kInfinity;
+  while (true) {
+    path_cost = shortest_layered_path(layers, vertex_cost, edge_cost, usable, s.path_workspace, s.path);
+    if (path_cost == kInfinity) break;
+    if (first_search && options.cutoff < GraspScore::kInfinityCost) {
+      const frame::Grasp grasp = problem.grid().grasp(g);
+      const double bound = path_cost + w[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
+      if (!(bound < options.cutoff)) {
+        Evaluation result;
+        result.bounded = true;
+        result.score.total = bound;
+        return result;
+      }
+    }
+    first_search = false;
+    bool all_pass = true;
+    for (std::size_t i = 1; i < n && all_pass; ++i) {
+      all_pass = edge_passes(s, i, s.path[i - 1], s.path[i], nullptr, checked);
+    }
+    if (all_pass) break;
+  }
+  if (report) report->edges_checked = checked;
+  if (path_cost == kInfinity) {
+    Evaluation result;
+    result.score.constraint_cost = count_cut_segments(s, report, checked);
+    if (report) {
+      report->edges_checked = checked;
+      report->score = result.score;
+    }
+    return result;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    s.chosen[i] = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + s.path[i])];
+  }
+  Evaluation result = finish_feasible(s, g, path_cost, s.chosen, report);
+  if (report) report->score = result.score;
+  return result;
+}
+
+}  // namespace pipegrasp::evaluate

@@ -1,0 +1,153 @@
+#pragma once
+// Grasp evaluation: the paper's Function 1 (GRASP-EVALUATION-MULTI-IK), with the IK graph
+// searched in one forward pass and its edges checked lazily.
+//
+// For grasp g and waypoint i = 0 … n the TCP must reach T_e,i = A_p,i · B_e^P(g).
+// Constraints (Cost(C), paper eq. 14–15, summed over every waypoint so that infeasible grasps
+// stay comparable): 2 for a waypoint with no IK solution inside the joint limits, 1 for one
+// whose every solution collides (or misses the safety distance), 0 otherwise; plus 1 for each
+// segment between consecutive waypoints that every remaining path has to cross in collision
+// (see below). Objectives only for Cost(C) = 0:
+//   O1 = Σᵢ ‖qᵢ − qᵢ₋₁‖²   (rad²)            joint motion
+//   O2 = Σᵢ maxDeformᵢ    (mm)               pipe sag, from the FEA (memoised per position)
+//   O3 = Σᵢ α(qᵢ),  α(q) = (uᵢᵀ J_v J_vᵀ uᵢ)^(−1/2)   force manipulability along the motion
+// with uᵢ the unit direction of TCP travel from waypoint i−1 to i and J_v the translational
+// rows of the world-frame Jacobian at the TCP. Where the TCP does not translate between two
+// waypoints (less than 1 µm) there is no direction to move in and αᵢ counts 0.
+// Total = min over paths (w1·O1 + w3·O3) + w2·O2.
+//
+// The path: vertices are the collision-free IK solutions of each waypoint; the cheapest path
+// is found by one forward pass over the layers without edge checks; then its segments are
+// checked for collision (joint-space motion at the collision model's resolution). A failed
+// edge is removed and the search repeated, until the cheapest path passes or none is left —
+// so only edges on candidate paths are ever checked. When none is left, segments are counted
+// as cut where no edge from any vertex still reachable (through passing edges) into the next
+// layer passes; each adds 1 to Cost(C).
+//
+// Single-IK mode (paper §6.2.4): one configuration per waypoint from the numeric IK, seeded by
+// the previous waypoint's configuration (waypoint 0 by the robot's zero configuration clamped
+// into its limits); no graph. A waypoint where it fails counts 2, one in collision 1, a
+// colliding segment 1.
+//
+// Problem is immutable except for its deformation memo (thread-safe). EvaluationWorkspace is
+// per thread. Evaluating the same grasp gives bit-identical results in any thread, in any order.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "collision/collision_model.hpp"
+#include "fea/deformation.hpp"
+#include "frame/pipe_frame.hpp"
+#include "kinematics/ik.hpp"
+#include "parse/order.hpp"
+
+namespace pipegrasp::evaluate {
+
+/// Bump whenever a change to the evaluation can change any result: it is part of every cache
+/// key, so stale cached evaluations can never be reused.
+inline constexpr int kEvaluatorVersion = 1;
+
+/// The outcome of one grasp evaluation, as the optimisers compare them (Deb's rules).
+struct GraspScore {
+  int constraint_cost = 0;   ///< Cost(C); 0 = feasible
+  double total = kInfinityCost;
+  double joint_motion = 0;   ///< O1, rad² (feasible only)
+  double deformation_mm = 0; ///< O2, mm (feasible only)
+  double manipulability = 0; ///< O3 (feasible only)
+  bool feasible() const noexcept { return constraint_cost == 0; }
+  static constexpr double kInfinityCost = 1e300;
+};
+
+/// Deb's rules (paper §4.1): feasible beats infeasible; between infeasible grasps the smaller
+/// constraint cost wins; between feasible ones the lower total. Returns true when a is better.
+bool better(const GraspScore& a, const GraspScore& b) noexcept;
+
+enum class WaypointStatus { ok, unreachable, colliding };
+
+struct WaypointReport {
+  WaypointStatus status = WaypointStatus::ok;
+  int ik_solutions = 0;       ///< within the joint limits
+  int free_solutions = 0;     ///< of those, collision-free
+  std::string contact;        ///< a colliding pair when status is colliding
+  Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();  ///< A_p,i (world, m)
+  Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();   ///< T_e,i (world, m)
+  kinematics::Joints joints{};   ///< on the chosen path (feasible grasps)
+  double max_deformation_mm = 0; ///< maxDeform_i (feasible grasps)
+  double force_manipulability = 0; ///< α(q_i) on the chosen path (0 at waypoint 0)
+};
+
+/// Everything about one evaluation, for `evaluate`, result.json and the report.
+struct GraspReport {
+  GraspScore score;
+  std::vector<WaypointReport> waypoints;
+  std::vector<std::string> cut_segments;  ///< "segment 3→4: link_4 vs cabinet_north (…)"
+  int edges_checked = 0;
+};
+
+/// What the evaluator needs of an order, built once.
+class Problem {
+ public:
+  Problem(const parse::Order& order, const kinematics::Robot& robot, const collision::Cell& cell);
+
+  const parse::Order& order() const noexcept { return order_; }
+  const frame::PipeFrame& pipe() const noexcept { return order_.pipe; }
+  const frame::GraspGrid& grid() const noexcept { return grid_; }
+  const kinematics::Robot& robot() const noexcept { return robot_; }
+  const collision::CollisionModel& collision_model() const noexcept { return collision_; }
+  const fea::FeaModel& fea_model() const noexcept { return fea_; }
+  fea::DeformationMemo& deformation_memo() const noexcept { return *deformation_; }
+  const std::array<double, 3>& weights() const noexcept { return order_.objective.weights; }
+  std::size_t waypoint_count() const noexcept { return order_.trajectory.size(); }
+  /// The robot's zero configuration clamped into its limits: the single-IK mode's first seed.
+  const kinematics::Joints& home() const noexcept { return home_; }
+
+ private:
+  parse::Order order_;
+  frame::GraspGrid grid_;
+  kinematics::Robot robot_;
+  collision::CollisionModel collision_;
+  fea::FeaModel fea_;
+  std::unique_ptr<fea::DeformationMemo> deformation_;
+  kinematics::Joints home_{};
+};
+
+struct EvaluationOptions {
+  bool single_ik = false;
+  /// A grasp whose lower bound (path cost without edge checks + w2·O2) is not below this is
+  /// returned without its edges checked, with `total` set to that bound and `bounded` true: it
+  /// cannot beat an incumbent of this cost. kInfinityCost disables the shortcut.
+  double cutoff = GraspScore::kInfinityCost;
+};
+
+/// Per-thread scratch for evaluations: IK buffers, the IK graph, collision and FEA workspaces.
+class EvaluationWorkspace {
+ public:
+  explicit EvaluationWorkspace(const Problem& problem);
+  ~EvaluationWorkspace();
+  EvaluationWorkspace(EvaluationWorkspace&&) noexcept;
+
+  struct State;
+  State& state() noexcept { return *state_; }
+
+ private:
+  std::unique_ptr<State> state_;
+};
+
+struct Evaluation {
+  GraspScore score;
+  bool bounded = false;  ///< see EvaluationOptions::cutoff
+};
+
+/// Evaluates grasp `g` of the problem's grid. Fills `report` when given (slower: it also
+/// records per-waypoint diagnostics and, for infeasible grasps, checks every waypoint's
+/// colliding pair).
+Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
+                    const frame::GridGrasp& g, const EvaluationOptions& options = {},
+                    GraspReport* report = nullptr);
+
+}  // namespace pipegrasp::evaluate

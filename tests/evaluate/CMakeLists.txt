@@ -1,0 +1,1 @@
+pipegrasp_add_test(evaluate_tests SOURCES layered_path_test.cpp evaluator_test.cpp LIBS pipegrasp_evaluate)

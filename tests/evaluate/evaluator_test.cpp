@@ -1,0 +1,243 @@
+#include "evaluate/evaluator.hpp"
+#include "evaluate/layered_path.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <thread>
+
+namespace pipegrasp::evaluate {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A jobs/ tree in a temporary directory: the shipped robots, a test cell, one order.
+class Scenario {
+ public:
+  Scenario(const std::string& obstacles, const std::string& trajectory,
+           const std::string& weights = "{joint_motion: 0.5, deformation: 0.2, manipulability: 0.3}") {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("pipegrasp-evaluate-" + std::to_string(::getpid()) + "-" + info->name()) / "jobs";
+    fs::remove_all(root_.parent_path());
+    fs::create_directories(root_ / "cells");
+    fs::copy(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "robots", root_ / "robots", fs::copy_options::recursive);
+    std::ofstream(root_ / "cells" / "test.yaml")
+        << "id: test\nrobot_mount: {position_mm: [2000, 0, 2250], rpy_deg: [0, 0, 0]}\n"
+           "fixture: [rest]\nobstacles:\n"
+           "  - {name: rest, sphere: {radius_mm: 10}, pose: {position_mm: [-5000, 0, 0], rpy_deg: [0, 0, 0]}}\n"
+        << obstacles;
+    std::ofstream(root_ / "order.yaml")
+        << "id: test\nrobot: robots/abb_irb2400_10.yaml\ncell: cells/test.yaml\n"
+           "pipe:\n"
+           "  materials: [{name: cu, density_kg_m3: 8960, youngs_modulus_gpa: 110, shear_modulus_gpa: 40}]\n"
+           "  nodes: [{id: A, xyz_mm: [0, 0, 0]}, {id: B, xyz_mm: [200, 0, 0]}]\n"
+           "  sections: [{id: S1, from: A, to: B, od_mm: 12, id_mm: 10, material: cu}]\n"
+           "trajectory:\n" << trajectory
+        << "grid: {len_step_mm: 50, phi_step_deg: 30}\n"
+           "objective: {weights: " << weights << "}\n";
+    order_ = parse::load_order(root_ / "order.yaml");
+    cell_ = std::make_unique<collision::Cell>(collision::Cell::load(order_.cell_file, order_.allowed_root));
+    kinematics::RobotLoadOptions options;
+    options.allowed_root = order_.allowed_root;
+    options.world_T_mount = cell_->robot_mount();
+    robot_ = std::make_unique<kinematics::Robot>(kinematics::Robot::load(order_.robot_file, options));
+    problem_ = std::make_unique<Problem>(order_, *robot_, *cell_);
+  }
+  ~Scenario() { fs::remove_all(root_.parent_path()); }
+  const Problem& problem() const { return *problem_; }
+  const kinematics::Robot& robot() const { return *robot_; }
+
+ private:
+  fs::path root_;
+  parse::Order order_;
+  std::unique_ptr<collision::Cell> cell_;
+  std::unique_ptr<kinematics::Robot> robot_;
+  std::unique_ptr<Problem> problem_;
+};
+
+// Two waypoints below the robot: the pipe lifted 100 mm and moved 50 mm sideways.
+const char* kTwoWaypoints =
+    "  - {position_mm: [1900, -700, 500], rpy_deg: [0, 0, 0]}\n"
+    "  - {position_mm: [1900, -650, 600], rpy_deg: [0, 0, 10]}\n";
+
+TEST(Deb, FeasibleBeatsInfeasibleThenFewerViolationsThenLowerCost) {
+  GraspScore feasible_cheap{0, 1.0, 0, 0, 0}, feasible_dear{0, 2.0, 0, 0, 0};
+  GraspScore one{1}, three{3};
+  EXPECT_TRUE(better(feasible_dear, one));
+  EXPECT_FALSE(better(one, feasible_dear));
+  EXPECT_TRUE(better(one, three));
+  EXPECT_FALSE(better(three, one));
+  EXPECT_TRUE(better(feasible_cheap, feasible_dear));
+  EXPECT_FALSE(better(feasible_dear, feasible_cheap));
+  EXPECT_FALSE(better(one, GraspScore{1}));  // equal: neither is better
+  EXPECT_FALSE(better(feasible_cheap, feasible_cheap));
+}
+
+// Translational Jacobian of the TCP by central differences of FK: independent of the
+// robot's analytic Jacobian.
+Eigen::Matrix<double, 3, 6> numeric_jv(const kinematics::Robot& robot, const kinematics::Joints& q) {
+  Eigen::Matrix<double, 3, 6> jv;
+  const double h = 1e-6;
+  for (std::size_t j = 0; j < 6; ++j) {
+    kinematics::Joints a = q, b = q;
+    a[j] += h;
+    b[j] -= h;
+    jv.col(static_cast<Eigen::Index>(j)) = (robot.tcp_pose(a).translation() - robot.tcp_pose(b).translation()) / (2 * h);
+  }
+  return jv;
+}
+
+TEST(Evaluator, ObjectivesMatchAHandComputationOnTwoWaypoints) {
+  const Scenario scenario("", kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  int feasible = 0;
+  for (std::uint64_t index = 0; index < problem.grid().size() && feasible < 12; index += 3) {
+    const frame::GridGrasp g = problem.grid().at(index);
+    GraspReport report;
+    const Evaluation e = evaluate(problem, workspace, g, {}, &report);
+    if (!e.score.feasible()) continue;
+    ++feasible;
+    const auto& q0 = report.waypoints[0].joints;
+    const auto& q1 = report.waypoints[1].joints;
+    double o1 = 0;
+    for (std::size_t j = 0; j < 6; ++j) o1 += (q1[j] - q0[j]) * (q1[j] - q0[j]);
+    EXPECT_NEAR(e.score.joint_motion, o1, 1e-12);
+    const Eigen::Vector3d u = (report.waypoints[1].tcp_pose.translation() -
+                               report.waypoints[0].tcp_pose.translation()).normalized();
+    const Eigen::Matrix<double, 3, 6> jv = numeric_jv(scenario.robot(), q1);
+    const double alpha = 1.0 / std::sqrt(u.dot(jv * jv.transpose() * u));
+    EXPECT_NEAR(e.score.manipulability, alpha, 1e-6 * alpha);
+    EXPECT_NEAR(report.waypoints[1].force_manipulability, e.score.manipulability, 1e-15);
+    EXPECT_NEAR(e.score.deformation_mm, report.waypoints[1].max_deformation_mm, 1e-15);
+    EXPECT_NEAR(e.score.total, 0.5 * o1 + 0.2 * e.score.deformation_mm + 0.3 * e.score.manipulability,
+                1e-9 * e.score.total);
+    // The chosen pair is the cheapest pair of collision-free IK solutions.
+    kinematics::IkSolutions first, second;
+    kinematics::solve_ik(scenario.robot(), report.waypoints[0].tcp_pose, first);
+    kinematics::solve_ik(scenario.robot(), report.waypoints[1].tcp_pose, second);
+    collision::CollisionWorkspace check(problem.collision_model());
+    check.attach_pipe(frame::grasp_pose(problem.pipe(), problem.grid().grasp(g)).inverse(), g.section);
+    double best = kInfinity;
+    for (int a = 0; a < first.count; ++a) {
+      const auto& qa = first.q[static_cast<std::size_t>(a)];
+      if (!check.configuration_free(qa, collision::Phase::at_fixture)) continue;
+      for (int b = 0; b < second.count; ++b) {
+        const auto& qb = second.q[static_cast<std::size_t>(b)];
+        if (!check.configuration_free(qb, collision::Phase::carrying)) continue;
+        if (!check.segment_free(qa, qb, collision::Phase::leaving_fixture)) continue;
+        double d = 0;
+        for (std::size_t j = 0; j < 6; ++j) d += (qb[j] - qa[j]) * (qb[j] - qa[j]);
+        const Eigen::Matrix<double, 3, 6> jb = numeric_jv(scenario.robot(), qb);
+        best = std::min(best, 0.5 * d + 0.3 / std::sqrt(u.dot(jb * jb.transpose() * u)));
+      }
+    }
+    EXPECT_NEAR(e.score.total - 0.2 * e.score.deformation_mm, best, 1e-6 * best);
+  }
+  EXPECT_GT(feasible, 0);
+}
+
+TEST(Evaluator, ConstraintCostsCountEveryWaypoint) {
+  // Waypoint 1 far out of reach, waypoint 2 inside a wall block: 2 + 1.
+  const Scenario scenario(
+      "  - {name: block, box: {size_mm: [1500, 1500, 400]}, pose: {position_mm: [1900, -700, 300], rpy_deg: [0, 0, 0]}}\n",
+      "  - {position_mm: [1900, -700, 800], rpy_deg: [0, 0, 0]}\n"
+      "  - {position_mm: [6000, 3000, 800], rpy_deg: [0, 0, 0]}\n"
+      "  - {position_mm: [1900, -700, 300], rpy_deg: [0, 0, 0]}\n");
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  for (std::uint64_t index = 0; index < problem.grid().size(); index += 5) {
+    GraspReport report;
+    const Evaluation e = evaluate(problem, workspace, problem.grid().at(index), {}, &report);
+    EXPECT_EQ(report.waypoints[1].status, WaypointStatus::unreachable);
+    EXPECT_EQ(report.waypoints[1].ik_solutions, 0);
+    if (report.waypoints[2].status == WaypointStatus::colliding) {
+      EXPECT_NE(report.waypoints[2].contact.find("vs block"), std::string::npos) << report.waypoints[2].contact;
+    }
+    const int expected = 2 + (report.waypoints[0].status == WaypointStatus::ok ? 0 : report.waypoints[0].status == WaypointStatus::unreachable ? 2 : 1) +
+                         (report.waypoints[2].status == WaypointStatus::ok ? 0 : report.waypoints[2].status == WaypointStatus::unreachable ? 2 : 1);
+    EXPECT_EQ(e.score.constraint_cost, expected);
+    EXPECT_NE(report.waypoints[2].status, WaypointStatus::ok);
+    // Without a report the same cost comes out.
+    EXPECT_EQ(evaluate(problem, workspace, problem.grid().at(index)).score.constraint_cost, expected);
+  }
+}
+
+TEST(Evaluator, DeterministicAcrossThreadsAndWorkspaces) {
+  const Scenario scenario("", kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  const std::uint64_t n = problem.grid().size();
+  std::vector<GraspScore> serial(n), parallel(n);
+  {
+    EvaluationWorkspace workspace(problem);
+    for (std::uint64_t i = 0; i < n; ++i) serial[i] = evaluate(problem, workspace, problem.grid().at(i)).score;
+  }
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      EvaluationWorkspace workspace(problem);
+      for (std::uint64_t i = n; i-- > 0;) {  // reverse order, interleaved
+        if (static_cast<int>(i % 2) == t) parallel[i] = evaluate(problem, workspace, problem.grid().at(i)).score;
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    EXPECT_EQ(serial[i].constraint_cost, parallel[i].constraint_cost);
+    EXPECT_EQ(serial[i].total, parallel[i].total);  // bit-identical
+    EXPECT_EQ(serial[i].joint_motion, parallel[i].joint_motion);
+  }
+}
+
+TEST(Evaluator, CutoffSkipsEdgeChecksOnlyForGraspsThatCannotWin) {
+  const Scenario scenario("", kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  for (std::uint64_t i = 0; i < problem.grid().size(); ++i) {
+    const Evaluation full = evaluate(problem, workspace, problem.grid().at(i));
+    if (!full.score.feasible()) continue;
+    EvaluationOptions low;
+    low.cutoff = full.score.total * 0.5;  // the grasp cannot beat this
+    const Evaluation bounded = evaluate(problem, workspace, problem.grid().at(i), low);
+    EXPECT_TRUE(bounded.bounded);
+    EXPECT_LE(bounded.score.total, full.score.total);
+    EvaluationOptions high;
+    high.cutoff = full.score.total * 2;
+    const Evaluation exact = evaluate(problem, workspace, problem.grid().at(i), high);
+    EXPECT_FALSE(exact.bounded);
+    EXPECT_EQ(exact.score.total, full.score.total);
+  }
+}
+
+TEST(Evaluator, SingleIkFollowsOneBranch) {
+  const Scenario scenario("", kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  EvaluationOptions single;
+  single.single_ik = true;
+  int both = 0;
+  for (std::uint64_t i = 0; i < problem.grid().size(); ++i) {
+    const Evaluation multi = evaluate(problem, workspace, problem.grid().at(i));
+    GraspReport report;
+    const Evaluation one = evaluate(problem, workspace, problem.grid().at(i), single, &report);
+    if (one.score.feasible()) {
+      // One configuration per waypoint, reproducing the TCP; never cheaper than the graph.
+      for (const auto& wp : report.waypoints) {
+        EXPECT_EQ(wp.ik_solutions, 1);
+        EXPECT_LT((scenario.robot().tcp_pose(wp.joints).translation() - wp.tcp_pose.translation()).norm(), 1e-9);
+      }
+      if (multi.score.feasible()) {
+        ++both;
+        // The numeric IK lands within ~1e-10 rad of an analytic branch.
+        EXPECT_GE(one.score.total, multi.score.total * (1 - 1e-8));
+      }
+    }
+  }
+  EXPECT_GT(both, 0);
+}
+
+}  // namespace
+}  // namespace pipegrasp::evaluate
