@@ -1,0 +1,185 @@
+#include "export/program.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "export/writers.hpp"
+
+namespace pipegrasp::exporter {
+
+namespace detail {
+
+std::string fixed(double value, int decimals) {
+  std::array<char, 128> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
+                                    std::chars_format::fixed, decimals);
+  if (result.ec != std::errc())
+    throw ExportError("cannot format the number " + std::to_string(value));
+  std::string text(buffer.data(), result.ptr);
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
+}
+
+int percent(double fraction, int low, int high) {
+  return std::clamp(static_cast<int>(std::lround(100.0 * fraction)), low, high);
+}
+
+double degrees(double rad) noexcept { return rad * (180.0 / std::numbers::pi); }
+
+}  // namespace detail
+
+namespace {
+
+using kinematics::ControllerConvention;
+using kinematics::kDof;
+using Vendor = ControllerConvention::Vendor;
+
+constexpr std::size_t kMaxNameLength = 24;
+
+// Keywords of URScript, KRL and RAPID that could clash with a program (module, DEF, def)
+// name, plus RAPID's entry routine: a module called main would hide PROC main.
+constexpr std::string_view kKeywords[] = {
+    "and",       "case",    "circ",     "const", "decl",   "def",    "defdat", "deffct",
+    "do",        "elif",    "else",     "end",   "enddat", "endfct", "endfor", "endif",
+    "endmodule", "endproc", "endwhile", "false", "for",    "func",   "global", "goto",
+    "if",        "in",      "lin",      "local", "loop",   "main",   "module", "not",
+    "or",        "pers",    "proc",     "ptp",   "public", "return", "sec",    "then",
+    "thread",    "true",    "var",      "wait",  "while",  "xor"};
+
+bool is_keyword(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return std::find(std::begin(kKeywords), std::end(kKeywords), lower) != std::end(kKeywords);
+}
+
+bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool is_name_char(char c) { return is_letter(c) || (c >= '0' && c <= '9') || c == '_'; }
+
+std::string_view vendor_label(Vendor vendor) {
+  switch (vendor) {
+    case Vendor::abb: return "ABB";
+    case Vendor::kuka: return "KUKA";
+    case Vendor::ur: return "UR";
+  }
+  return "unknown";
+}
+
+// The vendor a format needs, if any.
+bool needs_vendor(std::string_view format, Vendor& vendor) {
+  if (format == "urscript")
+    vendor = Vendor::ur;
+  else if (format == "krl")
+    vendor = Vendor::kuka;
+  else if (format == "rapid")
+    vendor = Vendor::abb;
+  else
+    return false;
+  return true;
+}
+
+void check_gripper_output(std::string_view format, const kinematics::Robot& robot) {
+  const int n = robot.controller().gripper_output;
+  if (format == "urscript" && (n < 0 || n > 7))
+    throw ExportError("urscript export: gripper_output " + std::to_string(n) + " of " +
+                      robot.name() +
+                      " is not a standard digital output of a UR controller (0 to 7)");
+  if (format == "krl" && (n < 1 || n > 4096))
+    throw ExportError("krl export: gripper_output " + std::to_string(n) + " of " + robot.name() +
+                      " is not a KRC4 output $OUT[1] to $OUT[4096]");
+  if (format == "rapid" && n < 0)
+    throw ExportError("rapid export: gripper_output of " + robot.name() + " must be >= 0");
+}
+
+}  // namespace
+
+const std::vector<std::string_view>& export_formats() noexcept {
+  static const std::vector<std::string_view> formats = {"urscript", "krl", "rapid", "ros", "csv"};
+  return formats;
+}
+
+bool is_export_format(std::string_view format) noexcept {
+  const auto& formats = export_formats();
+  return std::find(formats.begin(), formats.end(), format) != formats.end();
+}
+
+void check_program_name(std::string_view name) {
+  const std::string quoted = "program name \"" + std::string(name) + "\"";
+  if (name.empty()) throw ExportError("the program name is empty");
+  if (name.size() > kMaxNameLength)
+    throw ExportError(quoted + " is longer than 24 characters (KRL's limit)");
+  if (!is_letter(name.front())) throw ExportError(quoted + " must start with a letter");
+  if (!std::all_of(name.begin(), name.end(), is_name_char))
+    throw ExportError(quoted + " may contain only letters, digits and '_'");
+  if (is_keyword(name)) throw ExportError(quoted + " is a keyword of URScript, KRL or RAPID");
+}
+
+std::string program_name_from(std::string_view text) {
+  std::string name;
+  for (char c : text) name += is_name_char(c) ? c : '_';
+  if (name.empty() || !is_letter(name.front()) || is_keyword(name)) name = "pg_" + name;
+  if (name.size() > kMaxNameLength) name.resize(kMaxNameLength);
+  return name;
+}
+
+std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const Motion& motion,
+                                         std::string_view format, const std::string& program_name) {
+  if (!is_export_format(format)) {
+    std::string list;
+    for (std::string_view f : export_formats()) list += (list.empty() ? "" : ", ") + std::string(f);
+    throw ExportError("unknown export format \"" + std::string(format) + "\"; supported: " + list);
+  }
+  const std::string label(format);
+  check_program_name(program_name);
+  Vendor vendor{};
+  const bool vendor_format = needs_vendor(format, vendor);
+  if (vendor_format && robot.controller().vendor != vendor)
+    throw ExportError(label + " export needs a" + (vendor == Vendor::abb ? "n " : " ") +
+                      std::string(vendor_label(vendor)) + " robot; " + robot.name() + " is " +
+                      std::string(vendor_label(robot.controller().vendor)));
+  check_motion(motion);
+  if (vendor_format) check_gripper_output(format, robot);
+
+  const ControllerConvention& conv = robot.controller();
+  detail::Job job{robot, motion, program_name, {}};
+  job.controller.reserve(motion.moves.size());
+  const bool in_degrees = format == "krl" || format == "rapid";
+  const std::string unit = in_degrees ? " deg" : " rad";
+  auto shown = [&](double rad) {
+    return detail::fixed(in_degrees ? detail::degrees(rad) : rad, 6);
+  };
+  for (std::size_t k = 0; k < motion.moves.size(); ++k) {
+    const Move& move = motion.moves[k];
+    kinematics::Joints angle{};
+    for (std::size_t i = 0; i < kDof; ++i) {
+      const auto& limit = robot.joints()[i].limit;
+      // The neutral formats are checked against the URDF limits themselves.
+      const double sign = vendor_format ? conv.sign[i] : 1.0;
+      const double offset = vendor_format ? conv.offset[i] : 0.0;
+      angle[i] = sign * move.q[i] + offset;
+      const double lower = std::min(sign * limit.lower, sign * limit.upper) + offset;
+      const double upper = std::max(sign * limit.lower, sign * limit.upper) + offset;
+      // The slack only absorbs the rounding of sign · q + offset for a q exactly at a limit.
+      constexpr double kSlack = 1e-12;
+      if (!(angle[i] >= lower - kSlack && angle[i] <= upper + kSlack))
+        throw ExportError(label + " export: move " + std::to_string(k) + " (" +
+                          std::string(to_string(move.kind)) + ") puts " + robot.joints()[i].name +
+                          " at " + shown(angle[i]) + unit + ", outside the controller's limits [" +
+                          shown(lower) + ", " + shown(upper) + "]" + unit);
+    }
+    job.controller.push_back(angle);
+  }
+
+  if (format == "urscript") return detail::write_urscript(job);
+  if (format == "krl") return detail::write_krl(job);
+  if (format == "rapid") return detail::write_rapid(job);
+  if (format == "ros") return detail::write_ros(job);
+  return detail::write_csv(job);
+}
+
+}  // namespace pipegrasp::exporter

@@ -1,0 +1,433 @@
+#include "readers.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipegrasp::exporter::test {
+
+namespace {
+
+// A decimal number as the exporters write it (no exponent, no '+').
+const std::string kNum = "(-?[0-9]+(?:\\.[0-9]+)?)";
+const std::string kName = "([A-Za-z][A-Za-z0-9_]*)";
+
+std::string repeat_joined(const std::string& item, int count, const std::string& separator) {
+  std::string out;
+  for (int i = 0; i < count; ++i) out += (i ? separator : "") + item;
+  return out;
+}
+
+// Lines of a text file that must end in '\n' and contain no '\r' or tab.
+std::vector<std::string> lines_of(const std::string& text, const std::string& file) {
+  if (text.empty() || text.back() != '\n')
+    throw std::runtime_error(file + ": does not end in a newline");
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_of("\r\t") != std::string::npos)
+      throw std::runtime_error(file + ":" + std::to_string(lines.size() + 1) + ": CR or tab");
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+struct Where {
+  std::string file;
+  std::size_t line = 0;
+  [[noreturn]] void fail(const std::string& message) const {
+    throw std::runtime_error(file + ":" + std::to_string(line) + ": " + message);
+  }
+};
+
+double number(const std::string& text) { return std::stod(text); }
+
+bool blank(const std::string& line) { return line.find_first_not_of(' ') == std::string::npos; }
+
+// Attaches a gripper event to the last move; only legal after an exact stop.
+void gripper_event(ReadProgram& program, int output, int state, const Where& where) {
+  if (program.gripper_output >= 0 && program.gripper_output != output)
+    where.fail("gripper output changes from " + std::to_string(program.gripper_output) + " to " +
+               std::to_string(output));
+  program.gripper_output = output;
+  if (program.moves.empty()) {
+    if (program.initial_gripper >= 0) where.fail("second gripper command before the first move");
+    program.initial_gripper = state;
+    return;
+  }
+  ReadMove& last = program.moves.back();
+  if (!last.exact_stop) where.fail("gripper switches after a blended move (the robot still moves)");
+  if (last.gripper_after >= 0) where.fail("second gripper command after one move");
+  last.gripper_after = state;
+}
+
+void hold(ReadProgram& program, double seconds, const Where& where) {
+  if (program.moves.empty() || program.moves.back().gripper_after < 0)
+    where.fail("a wait that does not follow a gripper command");
+  if (!(seconds > 0.0)) where.fail("a gripper wait must be > 0 s");
+  if (program.moves.back().hold_s > 0.0) where.fail("second wait after one gripper command");
+  program.moves.back().hold_s = seconds;
+}
+
+}  // namespace
+
+ReadProgram read_urscript(const std::string& text) {
+  static const std::regex comment(R"(^\s*#.*$)");
+  static const std::regex def("^def " + kName + "\\(\\):$");
+  static const std::regex end(R"(^end$)");
+  static const std::regex movej("^\\s+movej\\(\\[" + repeat_joined(kNum, 6, ", ") +
+                                "\\], a=" + kNum + ", v=" + kNum + ", r=" + kNum + "\\)$");
+  static const std::regex output(R"(^\s+set_standard_digital_out\(([0-7]), (True|False)\)$)");
+  static const std::regex sleep("^\\s+sleep\\(" + kNum + "\\)$");
+
+  ReadProgram program;
+  Where where{"urscript", 0};
+  int depth = 0;
+  int defs = 0;
+  for (const std::string& line : lines_of(text, where.file)) {
+    ++where.line;
+    std::smatch m;
+    if (blank(line) || std::regex_match(line, comment)) continue;
+    if (std::regex_match(line, m, def)) {
+      if (depth != 0) where.fail("nested def");
+      if (++defs > 1) where.fail("a second program");
+      program.name = m[1];
+      depth = 1;
+    } else if (std::regex_match(line, end)) {
+      if (depth != 1) where.fail("end without def");
+      depth = 0;
+    } else if (depth != 1) {
+      where.fail("statement outside def … end: " + line);
+    } else if (std::regex_match(line, m, movej)) {
+      ReadMove move;
+      for (int i = 0; i < 6; ++i) move.angles[static_cast<std::size_t>(i)] = number(m[i + 1]);
+      const double a = number(m[7]), v = number(m[8]), r = number(m[9]);
+      if (!(a > 0.0 && v > 0.0 && r >= 0.0)) where.fail("movej needs a > 0, v > 0, r >= 0");
+      if (program.speed > 0.0 && program.speed != v) where.fail("speed changes between moves");
+      program.speed = v;
+      move.exact_stop = r == 0.0;
+      program.moves.push_back(move);
+    } else if (std::regex_match(line, m, output)) {
+      gripper_event(program, std::stoi(m[1]), m[2] == "True" ? 1 : 0, where);
+    } else if (std::regex_match(line, m, sleep)) {
+      hold(program, number(m[1]), where);
+    } else {
+      where.fail("not a URScript statement the exporter writes: " + line);
+    }
+  }
+  if (depth != 0 || defs != 1) where.fail("unbalanced def … end");
+  return program;
+}
+
+ReadProgram read_krl(const std::string& src, const std::string& dat) {
+  static const std::regex comment(R"(^\s*;.*$)");
+  static const std::regex defdat("^DEFDAT " + kName + "( PUBLIC)?$");
+  static const std::regex enddat(R"(^ENDDAT$)");
+  static const std::regex decl = [] {
+    std::string axes;
+    for (int i = 1; i <= 6; ++i) axes += (i > 1 ? ",A" : "A") + std::to_string(i) + " " + kNum;
+    for (int i = 1; i <= 6; ++i) axes += ",E" + std::to_string(i) + " " + kNum;
+    return std::regex("^DECL E6AXIS " + kName + "=\\{" + axes + "\\}$");
+  }();
+  static const std::regex def("^DEF " + kName + "\\( \\)$");
+  static const std::regex end(R"(^END$)");
+  static const std::regex bas(R"(^BAS\(#INITMOV,0\)$)");
+  static const std::regex axis_override(R"(^\$(VEL|ACC)_AXIS\[([1-6])\]=([0-9]+)$)");
+  static const std::regex apo(R"(^\$APO\.CPTP=([0-9]+)$)");
+  static const std::regex ptp("^PTP " + kName + "( C_PTP)?$");
+  static const std::regex out(R"(^\$OUT\[([0-9]+)\]=(TRUE|FALSE)$)");
+  static const std::regex wait("^WAIT SEC " + kNum + "$");
+
+  // The data list first: the points the program may use.
+  std::map<std::string, std::array<double, 6>> points;
+  std::string data_name;
+  {
+    Where where{"krl .dat", 0};
+    int state = 0;  // 0 before DEFDAT, 1 inside, 2 after ENDDAT
+    for (const std::string& line : lines_of(dat, where.file)) {
+      ++where.line;
+      std::smatch m;
+      if (blank(line) || std::regex_match(line, comment)) continue;
+      if (std::regex_match(line, m, defdat)) {
+        if (state != 0) where.fail("second DEFDAT");
+        data_name = m[1];
+        state = 1;
+      } else if (std::regex_match(line, enddat)) {
+        if (state != 1) where.fail("ENDDAT without DEFDAT");
+        state = 2;
+      } else if (state == 1 && std::regex_match(line, m, decl)) {
+        std::array<double, 6> a{};
+        for (int i = 0; i < 6; ++i) a[static_cast<std::size_t>(i)] = number(m[i + 2]);
+        for (int i = 6; i < 12; ++i) {
+          if (number(m[i + 2]) != 0.0) where.fail("external axis value not 0");
+        }
+        if (!points.emplace(m[1], a).second) where.fail("point declared twice: " + m[1].str());
+      } else {
+        where.fail("not a .dat statement the exporter writes: " + line);
+      }
+    }
+    if (state != 2) where.fail("unbalanced DEFDAT … ENDDAT");
+  }
+
+  ReadProgram program;
+  Where where{"krl .src", 0};
+  int state = 0;
+  bool based = false, approximation = false;
+  std::set<std::string> vel, acc;
+  int vel_percent = -1;
+  bool advance_stop = true;  // no motion yet, nothing to wait for
+  std::set<std::string> used;
+  for (const std::string& line : lines_of(src, where.file)) {
+    ++where.line;
+    std::smatch m;
+    if (blank(line) || std::regex_match(line, comment)) continue;
+    if (std::regex_match(line, m, def)) {
+      if (state != 0) where.fail("second DEF");
+      program.name = m[1];
+      state = 1;
+      continue;
+    }
+    if (std::regex_match(line, end)) {
+      if (state != 1) where.fail("END without DEF");
+      state = 2;
+      continue;
+    }
+    if (state != 1) where.fail("statement outside DEF … END: " + line);
+    if (std::regex_match(line, bas)) {
+      if (based || !program.moves.empty()) where.fail("BAS(#INITMOV,0) must come once, first");
+      based = true;
+    } else if (std::regex_match(line, m, axis_override)) {
+      if (!based) where.fail("axis override before BAS(#INITMOV,0) is reset by it");
+      const int value = std::stoi(m[3]);
+      if (value < 1 || value > 100) where.fail("axis override outside 1 … 100 %");
+      (m[1] == "VEL" ? vel : acc).insert(m[2]);
+      if (m[1] == "VEL") {
+        if (vel_percent >= 0 && vel_percent != value) where.fail("axis speeds differ");
+        vel_percent = value;
+      }
+    } else if (std::regex_match(line, m, apo)) {
+      const int value = std::stoi(m[1]);
+      if (value < 1 || value > 100) where.fail("$APO.CPTP outside 1 … 100 %");
+      approximation = true;
+    } else if (std::regex_match(line, m, ptp)) {
+      if (vel.size() != 6 || acc.size() != 6) where.fail("PTP before all six $VEL_AXIS/$ACC_AXIS");
+      const auto found = points.find(m[1]);
+      if (found == points.end()) where.fail("PTP to an undeclared point " + m[1].str());
+      if (!used.insert(m[1]).second) where.fail("point used twice: " + m[1].str());
+      if (m[2].matched && !approximation) where.fail("C_PTP without $APO.CPTP");
+      ReadMove move;
+      move.angles = found->second;
+      move.exact_stop = !m[2].matched;
+      program.moves.push_back(move);
+      advance_stop = false;
+    } else if (std::regex_match(line, m, out)) {
+      if (!advance_stop)
+        where.fail("$OUT after a motion without WAIT SEC 0 switches in the advance run");
+      gripper_event(program, std::stoi(m[1]), m[2] == "TRUE" ? 1 : 0, where);
+    } else if (std::regex_match(line, m, wait)) {
+      const double seconds = number(m[1]);
+      if (seconds == 0.0) {
+        advance_stop = true;
+      } else {
+        hold(program, seconds, where);
+      }
+    } else {
+      where.fail("not a KRL statement the exporter writes: " + line);
+    }
+  }
+  if (state != 2) where.fail("unbalanced DEF … END");
+  if (program.name != data_name)
+    where.fail("DEF " + program.name + " and DEFDAT " + data_name + " differ");
+  if (used.size() != points.size()) where.fail("declared points that no PTP uses");
+  program.speed = vel_percent;
+  return program;
+}
+
+ReadProgram read_rapid(const std::string& text) {
+  static const std::regex comment(R"(^\s*!.*$)");
+  static const std::regex module("^MODULE " + kName + "$");
+  static const std::regex endmodule(R"(^ENDMODULE$)");
+  static const std::regex proc("^\\s*PROC " + kName + "\\(\\)$");
+  static const std::regex endproc(R"(^\s*ENDPROC$)");
+  static const std::regex jointtarget("^\\s*CONST jointtarget " + kName + ":=\\[\\[" +
+                                      repeat_joined(kNum, 6, ",") + "\\],\\[" +
+                                      repeat_joined("9E\\+09", 6, ",") + "\\]\\];$");
+  static const std::regex move("^\\s*MoveAbsJ " + kName + ",(v[0-9]+|vmax),(fine|z[0-9]+),tool0;$");
+  static const std::regex setdo(R"(^\s*SetDO doGripper([0-9]+),([01]);$)");
+  static const std::regex wait("^\\s*WaitTime " + kNum + ";$");
+  static const std::regex velset(R"(^\s*VelSet ([0-9]+),([0-9]+);$)");
+  static const std::regex accset(R"(^\s*AccSet ([0-9]+),([0-9]+);$)");
+  static const std::set<std::string> speeds = {
+      "v5",    "v10",   "v20",   "v30",   "v40",   "v50",   "v60",   "v80",   "v100",
+      "v150",  "v200",  "v300",  "v400",  "v500",  "v600",  "v800",  "v1000", "v1500",
+      "v2000", "v2500", "v3000", "v4000", "v5000", "v6000", "v7000", "vmax"};
+  static const std::set<std::string> zones = {"fine", "z0",  "z1",   "z5",   "z10",
+                                              "z15",  "z20", "z30",  "z40",  "z50",
+                                              "z60",  "z80", "z100", "z150", "z200"};
+
+  ReadProgram program;
+  Where where{"rapid", 0};
+  int depth = 0;  // 0 outside, 1 in MODULE, 2 in PROC
+  bool seen_module = false, seen_main = false;
+  std::map<std::string, std::array<double, 6>> targets;
+  std::vector<std::pair<std::string, std::size_t>> references;  // checked at the end
+  std::set<std::string> procs;
+  for (const std::string& line : lines_of(text, where.file)) {
+    ++where.line;
+    std::smatch m;
+    if (blank(line) || std::regex_match(line, comment)) continue;
+    if (std::regex_match(line, m, module)) {
+      if (depth != 0 || seen_module) where.fail("second MODULE");
+      program.name = m[1];
+      depth = 1;
+      seen_module = true;
+    } else if (std::regex_match(line, endmodule)) {
+      if (depth != 1) where.fail("ENDMODULE outside MODULE or inside PROC");
+      depth = 0;
+    } else if (std::regex_match(line, m, proc)) {
+      if (depth != 1) where.fail("PROC outside MODULE or nested");
+      if (!procs.insert(m[1]).second) where.fail("PROC declared twice");
+      seen_main = seen_main || m[1] == "main";
+      depth = 2;
+    } else if (std::regex_match(line, endproc)) {
+      if (depth != 2) where.fail("ENDPROC without PROC");
+      depth = 1;
+    } else if (std::regex_match(line, m, jointtarget)) {
+      if (depth != 1) where.fail("data declaration inside a routine or outside the module");
+      std::array<double, 6> a{};
+      for (int i = 0; i < 6; ++i) a[static_cast<std::size_t>(i)] = number(m[i + 2]);
+      if (!targets.emplace(m[1], a).second) where.fail("jointtarget declared twice");
+    } else if (depth != 2) {
+      where.fail("statement outside a PROC: " + line);
+    } else if (std::regex_match(line, m, move)) {
+      if (!speeds.count(m[2]) || !zones.count(m[3])) where.fail("unknown speeddata or zonedata");
+      references.emplace_back(m[1], where.line);
+      ReadMove read;
+      read.exact_stop = m[3] == "fine";
+      program.moves.push_back(read);
+    } else if (std::regex_match(line, m, setdo)) {
+      gripper_event(program, std::stoi(m[1]), std::stoi(m[2]), where);
+    } else if (std::regex_match(line, m, wait)) {
+      hold(program, number(m[1]), where);
+    } else if (std::regex_match(line, m, velset)) {
+      const int value = std::stoi(m[1]);
+      if (value < 1 || value > 100 || !program.moves.empty()) where.fail("VelSet 1 … 100 % first");
+      program.speed = value;
+    } else if (std::regex_match(line, m, accset)) {
+      const int acc = std::stoi(m[1]), ramp = std::stoi(m[2]);
+      if (acc < 20 || acc > 100 || ramp < 10 || ramp > 100) where.fail("AccSet out of range");
+    } else {
+      where.fail("not a RAPID statement the exporter writes: " + line);
+    }
+  }
+  if (depth != 0 || !seen_module) where.fail("unbalanced MODULE … ENDMODULE");
+  if (!seen_main) where.fail("no PROC main()");
+  for (std::size_t k = 0; k < references.size(); ++k) {
+    const auto found = targets.find(references[k].first);
+    if (found == targets.end()) {
+      where.line = references[k].second;
+      where.fail("MoveAbsJ to an undeclared jointtarget " + references[k].first);
+    }
+    program.moves[k].angles = found->second;
+  }
+  return program;
+}
+
+namespace {
+
+// Appends a trajectory sample, folding a repeat of the previous positions into a hold.
+// Returns true when the sample was a hold.
+bool add_sample(ReadProgram& program, const std::array<double, 6>& q, double time_s,
+                const Where& where) {
+  if (!program.moves.empty() && program.moves.back().angles == q) {
+    ReadMove& last = program.moves.back();
+    if (last.hold_s > 0.0) where.fail("second hold point");
+    last.hold_s = time_s - last.time_s;
+    return true;
+  }
+  ReadMove move;
+  move.angles = q;
+  move.time_s = time_s;
+  program.moves.push_back(move);
+  return false;
+}
+
+}  // namespace
+
+ReadProgram read_ros(const std::string& text) {
+  Where where{"ros yaml", 0};
+  const YAML::Node root = YAML::Load(text);
+  auto expect_keys = [&](const YAML::Node& map, std::set<std::string> keys,
+                         const std::string& what) {
+    if (!map.IsMap()) where.fail(what + " is not a mapping");
+    for (const auto& entry : map) {
+      if (!keys.erase(entry.first.as<std::string>()))
+        where.fail(what + " has an unknown field " + entry.first.as<std::string>());
+    }
+    if (!keys.empty()) where.fail(what + " lacks " + *keys.begin());
+  };
+  expect_keys(root, {"header", "joint_names", "points"}, "the message");
+  expect_keys(root["header"], {"seq", "stamp", "frame_id"}, "header");
+  expect_keys(root["header"]["stamp"], {"secs", "nsecs"}, "header.stamp");
+
+  ReadProgram program;
+  for (const auto& name : root["joint_names"])
+    program.joint_names.push_back(name.as<std::string>());
+  if (program.joint_names.size() != 6) where.fail("joint_names needs six names");
+  double previous = -1.0;
+  for (const auto& point : root["points"]) {
+    ++where.line;  // counts points here
+    expect_keys(point, {"positions", "time_from_start"}, "a point");
+    expect_keys(point["time_from_start"], {"secs", "nsecs"}, "time_from_start");
+    const auto secs = point["time_from_start"]["secs"].as<long long>();
+    const auto nsecs = point["time_from_start"]["nsecs"].as<long long>();
+    if (secs < 0 || nsecs < 0 || nsecs >= 1'000'000'000) where.fail("bad time_from_start");
+    const double t = static_cast<double>(secs) + static_cast<double>(nsecs) * 1e-9;
+    if (!(t > previous)) where.fail("time_from_start does not increase");
+    previous = t;
+    if (point["positions"].size() != 6) where.fail("positions needs six values");
+    std::array<double, 6> q{};
+    for (std::size_t i = 0; i < 6; ++i) q[i] = point["positions"][i].as<double>();
+    add_sample(program, q, t, where);
+  }
+  return program;
+}
+
+ReadProgram read_csv(const std::string& text) {
+  static const std::regex row("^" + repeat_joined(kNum, 7, ",") + ",([01])$");
+  Where where{"csv", 0};
+  ReadProgram program;
+  const auto lines = lines_of(text, where.file);
+  if (lines.empty() || lines[0] != "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper")
+    where.fail("wrong header");
+  int state = -1;
+  double previous = -1.0;
+  for (std::size_t n = 1; n < lines.size(); ++n) {
+    where.line = n + 1;
+    std::smatch m;
+    if (!std::regex_match(lines[n], m, row)) where.fail("not a row of 8 numbers: " + lines[n]);
+    const double t = number(m[1]);
+    if (!(t > previous)) where.fail("time does not increase");
+    previous = t;
+    std::array<double, 6> q{};
+    for (int i = 0; i < 6; ++i) q[static_cast<std::size_t>(i)] = number(m[i + 2]);
+    const int gripper = std::stoi(m[8]);
+    const bool held = add_sample(program, q, t, where);
+    if (state < 0) {
+      program.initial_gripper = gripper;
+    } else if (gripper != state) {
+      if (!held) where.fail("gripper changes while the robot moves");
+      program.moves.back().gripper_after = gripper;
+    }
+    state = gripper;
+  }
+  return program;
+}
+
+}  // namespace pipegrasp::exporter::test
