@@ -34,6 +34,7 @@ endif()
 # pipeline/ is deliberately not on a stage's include path: stages never see the CLI.
 add_subdirectory(schemas)
 add_subdirectory(stages)
+add_subdirectory(cache)
 add_subdirectory(pipeline)
 
 if(PIPEGRASP_BUILD_TESTS)

@@ -9,3 +9,9 @@ foreach(stage frame kinematics collision fea evaluate)
     target_compile_definitions(${stage}_bench PRIVATE PIPEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# The memo store is not a stage but gets the same kind of benchmark.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cache_bench.cpp AND TARGET pipegrasp_cache)
+  add_executable(cache_bench cache_bench.cpp)
+  target_link_libraries(cache_bench PRIVATE pipegrasp_cache benchmark::benchmark pipegrasp_warnings)
+endif()

@@ -2,7 +2,7 @@ file(GLOB PIPEGRASP_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(pipegrasp main.cpp ${PIPEGRASP_COMMAND_SOURCES})
 target_include_directories(pipegrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pipegrasp PRIVATE pipegrasp_parse CLI11::CLI11 nlohmann_json::nlohmann_json
-                      pipegrasp_warnings)
+                      pipegrasp_cache pipegrasp_warnings)
 foreach(stage kinematics collision fea evaluate optimise export)
   if(TARGET pipegrasp_${stage})
     target_link_libraries(pipegrasp PRIVATE pipegrasp_${stage})

@@ -8,5 +8,6 @@ namespace pipegrasp::cli {
 
 void add_validate_command(CLI::App& app);
 void add_ik_command(CLI::App& app);
+void add_cache_command(CLI::App& app);
 
 }  // namespace pipegrasp::cli
