@@ -269,7 +269,66 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
   return result;
 }
 
+
+// IK for every waypoint into s.candidates; returns 2 per waypoint without a solution.
+int solve_all_ik(State& s) {
+  const std::size_t n = s.problem->waypoint_count();
+  int cost = 0;
+  s.candidates.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.candidate_begin[i] = static_cast<int>(s.candidates.size());
+    kinematics::solve_ik(s.problem->robot(), s.tcp[i], s.ik);
+    s.candidates.insert(s.candidates.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
+    if (s.ik.count == 0) cost += 2;
+  }
+  s.candidate_begin[n] = static_cast<int>(s.candidates.size());
+  return cost;
+}
+
+// α of every vertex in s.vertices (0 in the first layer, where the motion has not begun).
+void compute_alpha(State& s) {
+  s.alpha.resize(s.vertices.size());
+  for (std::size_t i = 0; i + 1 < s.layer_begin.size(); ++i) {
+    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
+      s.alpha[static_cast<std::size_t>(v)] =
+          i == 0 ? 0.0 : force_manipulability(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]);
+    }
+  }
+}
+
+// Vertex and edge costs of the IK graph held in s.vertices / s.layer_begin / s.alpha.
+struct PathCosts {
+  const State& s;
+  const std::array<double, 3>& w;
+  double vertex(int i, int v) const {
+    return w[2] * s.alpha[static_cast<std::size_t>(s.layer_begin[static_cast<std::size_t>(i)] + v)];
+  }
+  double edge(int i, int u, int v) const {
+    const auto ui = static_cast<std::size_t>(i);
+    return w[0] * squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
+                                   s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]);
+  }
+};
+
 }  // namespace
+
+double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g) {
+  State& s = workspace.state();
+  const std::size_t n = problem.waypoint_count();
+  fill_poses(s, g, nullptr);
+  if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
+  s.vertices.assign(s.candidates.begin(), s.candidates.end());
+  for (std::size_t i = 0; i <= n; ++i) s.layer_begin[i] = s.candidate_begin[i];
+  compute_alpha(s);
+  const PathCosts costs{s, problem.weights()};
+  const double path = shortest_layered_path(
+      std::span<const int>(s.layer_begin.data(), n + 1),
+      [&](int i, int v) { return costs.vertex(i, v); },
+      [&](int i, int u, int v) { return costs.edge(i, u, v); },
+      [](int, int, int) { return true; }, s.path_workspace, s.path);
+  const frame::Grasp grasp = problem.grid().grasp(g);
+  return path + problem.weights()[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
+}
 
 Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
                     const frame::GridGrasp& g, const EvaluationOptions& options,
@@ -286,19 +345,13 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
 
   // Reachability of every waypoint first: IK is cheap next to collision checks, and an
   // unreachable waypoint settles feasibility before any of them.
-  int cost = 0;
-  s.candidates.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    s.candidate_begin[i] = static_cast<int>(s.candidates.size());
-    kinematics::solve_ik(problem.robot(), s.tcp[i], s.ik);
-    s.candidates.insert(s.candidates.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
-    if (s.ik.count == 0) cost += 2;
-    if (report) {
-      report->waypoints[i].ik_solutions = s.ik.count;
-      if (s.ik.count == 0) report->waypoints[i].status = WaypointStatus::unreachable;
+  int cost = solve_all_ik(s);
+  if (report) {
+    for (std::size_t i = 0; i < n; ++i) {
+      report->waypoints[i].ik_solutions = s.candidate_begin[i + 1] - s.candidate_begin[i];
+      if (report->waypoints[i].ik_solutions == 0) report->waypoints[i].status = WaypointStatus::unreachable;
     }
   }
-  s.candidate_begin[n] = static_cast<int>(s.candidates.size());
 
   // Collision: all free solutions while the grasp may still be feasible; afterwards only
   // whether one exists (unless a report wants them all).
@@ -336,13 +389,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   }
 
   const auto& w = problem.weights();
-  s.alpha.resize(s.vertices.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
-      s.alpha[static_cast<std::size_t>(v)] =
-          i == 0 ? 0.0 : force_manipulability(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]);
-    }
-  }
+  compute_alpha(s);
   std::size_t edge_count = 0;
   s.edge_begin[0] = 0;
   for (std::size_t i = 1; i < n; ++i) {
@@ -353,14 +400,9 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   s.edges.assign(edge_count, kUnknown);
 
   const std::span<const int> layers(s.layer_begin.data(), n + 1);
-  auto vertex_cost = [&](int i, int v) {
-    return w[2] * s.alpha[static_cast<std::size_t>(s.layer_begin[static_cast<std::size_t>(i)] + v)];
-  };
-  auto edge_cost = [&](int i, int u, int v) {
-    const auto ui = static_cast<std::size_t>(i);
-    return w[0] * squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
-                                   s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]);
-  };
+  const PathCosts costs{s, w};
+  auto vertex_cost = [&](int i, int v) { return costs.vertex(i, v); };
+  auto edge_cost = [&](int i, int u, int v) { return costs.edge(i, u, v); };
   auto usable = [&](int i, int u, int v) { return edge(s, static_cast<std::size_t>(i), u, v) != kFails; };
 
   int checked = 0;

@@ -143,6 +143,13 @@ struct Evaluation {
   bool bounded = false;  ///< see EvaluationOptions::cutoff
 };
 
+/// A lower bound on the total cost of grasp `g` that needs no collision check: the cheapest
+/// path through the IK layers of all solutions (collision-free or not, edges unchecked) plus
+/// w2·O2. Removing vertices and edges can only make the cheapest path dearer, so a feasible
+/// grasp's total is never below it. Returns GraspScore::kInfinityCost when a waypoint has no IK
+/// solution (the grasp is infeasible).
+double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g);
+
 /// Evaluates grasp `g` of the problem's grid. Fills `report` when given (slower: it also
 /// records per-waypoint diagnostics and, for infeasible grasps, checks every waypoint's
 /// colliding pair).

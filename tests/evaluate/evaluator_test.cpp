@@ -241,3 +241,38 @@ TEST(Evaluator, SingleIkFollowsOneBranch) {
 
 }  // namespace
 }  // namespace pipegrasp::evaluate
+
+namespace pipegrasp::evaluate {
+namespace {
+
+TEST(Evaluator, LowerBoundNeverExceedsTheTotal) {
+  const Scenario scenario(
+      "  - {name: post, box: {size_mm: [60, 60, 1200]}, pose: {position_mm: [1750, -700, 600], rpy_deg: [0, 0, 0]}}\n",
+      kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  int feasible = 0, infeasible = 0;
+  for (std::uint64_t i = 0; i < problem.grid().size(); ++i) {
+    const frame::GridGrasp g = problem.grid().at(i);
+    const double bound = lower_bound(problem, workspace, g);
+    const Evaluation e = evaluate(problem, workspace, g);
+    if (e.score.feasible()) {
+      ++feasible;
+      EXPECT_LE(bound, e.score.total);
+    } else {
+      ++infeasible;
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
+}
+
+TEST(Evaluator, LowerBoundIsInfiniteWhenAWaypointIsUnreachable) {
+  const Scenario scenario("", "  - {position_mm: [1900, -700, 500], rpy_deg: [0, 0, 0]}\n"
+                              "  - {position_mm: [6000, 3000, 800], rpy_deg: [0, 0, 0]}\n");
+  EvaluationWorkspace workspace(scenario.problem());
+  EXPECT_EQ(lower_bound(scenario.problem(), workspace, scenario.problem().grid().at(0)), GraspScore::kInfinityCost);
+}
+
+}  // namespace
+}  // namespace pipegrasp::evaluate
