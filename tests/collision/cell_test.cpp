@@ -154,15 +154,14 @@ TEST(Cell, BadFilesAreClearErrors) {
                 .find("obstacles[1]: expected box, cylinder, sphere or mesh"), std::string::npos);
   EXPECT_NE(load_error(dir, cell_with("  - {name: c, mesh: {file: none.stl}, " + pose + "}\n"))
                 .find("obstacles[1].mesh.file: file not found: 'none.stl'"), std::string::npos);
-  dir.write("empty.obj", "# vertices only\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
-  const std::string empty = load_error(dir, cell_with("  - {name: c, mesh: {file: empty.obj}, " + pose + "}\n"));
-  EXPECT_NE(empty.find("obstacles[1].mesh.file:"), std::string::npos) << empty;
-  EXPECT_TRUE(empty.find("mesh has no triangles") != std::string::npos ||
-              empty.find("cannot read mesh") != std::string::npos) << empty;
-  dir.write("flat.stl", "solid flat\nendsolid flat\n");
-  const std::string flat = load_error(dir, cell_with("  - {name: c, mesh: {file: flat.stl}, " + pose + "}\n"));
-  EXPECT_TRUE(flat.find("mesh has no triangles") != std::string::npos ||
-              flat.find("cannot read mesh") != std::string::npos) << flat;
+  // A mesh of points and a line only: readable, but nothing with volume in it.
+  dir.write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\n");
+  EXPECT_NE(load_error(dir, cell_with("  - {name: c, mesh: {file: lines.obj}, " + pose + "}\n"))
+                .find("obstacles[1].mesh.file: mesh has no triangles: 'lines.obj'"), std::string::npos);
+  // No faces at all: assimp refuses the file itself.
+  dir.write("empty.stl", "solid flat\nendsolid flat\n");
+  EXPECT_NE(load_error(dir, cell_with("  - {name: c, mesh: {file: empty.stl}, " + pose + "}\n"))
+                .find("obstacles[1].mesh.file: cannot read mesh"), std::string::npos);
   EXPECT_NE(load_error(dir, cell_with("  - {name: rest, sphere: {radius_mm: 1}, " + pose + "}\n"))
                 .find("obstacles[1].name: duplicate obstacle name 'rest'"), std::string::npos);
   std::string bad_fixture = cell_with("");
