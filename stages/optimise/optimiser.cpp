@@ -1,0 +1,90 @@
+#include "optimise/optimiser.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "optimise/run.hpp"
+
+namespace pipegrasp::optimise {
+
+bool reaches_target(const evaluate::GraspScore& score, double target) noexcept {
+  return score.feasible() && score.total <= target + 0.001 * std::abs(target);
+}
+
+OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
+                         const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
+                         const GenerationObserver& observer) {
+  if (settings.algorithm == "bees") return run_bees(frame, grid, settings, evaluate, observer);
+  if (settings.algorithm == "ga") return run_ga(frame, grid, settings, evaluate, observer);
+  if (settings.algorithm == "pso") return run_pso(frame, grid, settings, evaluate, observer);
+  if (settings.algorithm == "exhaustive") {
+    throw std::invalid_argument("the exhaustive search is not an optimise() algorithm");
+  }
+  throw std::invalid_argument("unknown optimiser algorithm '" + settings.algorithm +
+                              "' (expected bees, ga or pso)");
+}
+
+namespace detail {
+
+std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Candidate>& candidates) {
+  ++iteration_;
+  generated_ += candidates.size();
+  if (observer_) observer_(iteration_, candidates);
+
+  // Unseen grasps, each once, in order of first appearance: the batch's content and order
+  // depend only on the run, never on the caller.
+  batch_.clear();
+  std::vector<std::uint64_t> indices(candidates.size());
+  std::unordered_map<std::uint64_t, std::size_t> fresh;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    indices[i] = grid_.index_of(candidates[i].grasp);
+    if (memo_.count(indices[i]) == 0 && fresh.emplace(indices[i], batch_.size()).second) {
+      batch_.push_back(candidates[i].grasp);
+    }
+  }
+  if (!batch_.empty()) {
+    batch_scores_.assign(batch_.size(), evaluate::GraspScore{});
+    evaluate_(std::span<const frame::GridGrasp>(batch_), std::span<evaluate::GraspScore>(batch_scores_));
+    for (std::size_t i = 0; i < batch_.size(); ++i) {
+      const std::uint64_t index = grid_.index_of(batch_[i]);
+      memo_.emplace(index, batch_scores_[i]);
+      if (!have_best_ || ranks_before(batch_scores_[i], index, best_score_, best_index_)) {
+        have_best_ = true;
+        best_ = batch_[i];
+        best_index_ = index;
+        best_score_ = batch_scores_[i];
+      }
+    }
+  }
+
+  std::vector<evaluate::GraspScore> scores;
+  scores.reserve(candidates.size());
+  for (std::uint64_t index : indices) scores.push_back(memo_.at(index));
+
+  if (settings_.target_cost && have_best_ && reaches_target(best_score_, *settings_.target_cost)) {
+    reached_target_ = true;
+  }
+  trace_.push_back(TraceEntry{iteration_, memo_.size(), generated_, best_score_.total,
+                              best_score_.constraint_cost, best_});
+  return scores;
+}
+
+bool Run::done() const noexcept {
+  return reached_target_ || iteration_ >= settings_.max_iterations;
+}
+
+OptimiserResult Run::result() && {
+  OptimiserResult r;
+  r.best = best_;
+  r.score = best_score_;
+  r.iterations = iteration_;
+  r.evaluations = memo_.size();
+  r.generated = generated_;
+  r.reached_target = reached_target_;
+  r.trace = std::move(trace_);
+  return r;
+}
+
+}  // namespace detail
+}  // namespace pipegrasp::optimise

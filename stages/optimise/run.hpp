@@ -1,0 +1,57 @@
+#pragma once
+// Internal to pipegrasp_optimise: what every optimiser run shares — the memo of scores by grid
+// index, the one batch per iteration, the best grasp so far, the trace and the stopping rule.
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "optimise/optimiser.hpp"
+
+namespace pipegrasp::optimise::detail {
+
+/// Strict total order on (score, grid index): Deb's rules first, then the lower grid index.
+inline bool ranks_before(const evaluate::GraspScore& a, std::uint64_t a_index,
+                         const evaluate::GraspScore& b, std::uint64_t b_index) noexcept {
+  if (evaluate::better(a, b)) return true;
+  if (evaluate::better(b, a)) return false;
+  return a_index < b_index;
+}
+
+class Run {
+ public:
+  Run(const frame::GraspGrid& grid, const parse::OptimiserSettings& settings,
+      const BatchEvaluator& evaluate, const GenerationObserver& observer)
+      : grid_(grid), settings_(settings), evaluate_(evaluate), observer_(observer) {}
+
+  /// Scores one iteration's generated grasps: the unseen ones (each once) go to the evaluator
+  /// in a single batch, the rest come from the memo. Ends the iteration: updates the best
+  /// grasp and appends a trace entry. Returns the scores parallel to `candidates`.
+  std::vector<evaluate::GraspScore> evaluate_iteration(const std::vector<Candidate>& candidates);
+
+  /// True once max_iterations iterations have run or the target has been reached.
+  bool done() const noexcept;
+  int iteration() const noexcept { return iteration_; }
+
+  OptimiserResult result() &&;
+
+ private:
+  const frame::GraspGrid& grid_;
+  const parse::OptimiserSettings& settings_;
+  const BatchEvaluator& evaluate_;
+  const GenerationObserver& observer_;
+  std::unordered_map<std::uint64_t, evaluate::GraspScore> memo_;
+  int iteration_ = 0;
+  std::uint64_t generated_ = 0;
+  bool have_best_ = false;
+  bool reached_target_ = false;
+  frame::GridGrasp best_;
+  std::uint64_t best_index_ = 0;
+  evaluate::GraspScore best_score_;
+  std::vector<TraceEntry> trace_;
+  // Scratch reused between iterations.
+  std::vector<frame::GridGrasp> batch_;
+  std::vector<evaluate::GraspScore> batch_scores_;
+};
+
+}  // namespace pipegrasp::optimise::detail
