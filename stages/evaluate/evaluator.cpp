@@ -161,6 +161,13 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
   return cuts;
 }
 
+Evaluation infeasible(int constraint_cost, GraspReport* report) {
+  Evaluation result;
+  result.score.constraint_cost = constraint_cost;
+  if (report) report->score = result.score;
+  return result;
+}
+
 void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
   const Problem& p = *s.problem;
   const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
@@ -252,12 +259,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
       }
     }
   }
-  if (cost > 0) {
-    Evaluation result;
-    result.score.constraint_cost = cost;
-    if (report) report->score = result.score;
-    return result;
-  }
+  if (cost > 0) return infeasible(cost, report);
   const auto& w = p.weights();
   double path_cost = 0;
   for (std::size_t i = 1; i < n; ++i) {
@@ -381,12 +383,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     }
   }
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
-  if (cost > 0) {
-    Evaluation result;
-    result.score.constraint_cost = cost;
-    if (report) report->score = result.score;
-    return result;
-  }
+  if (cost > 0) return infeasible(cost, report);
 
   const auto& w = problem.weights();
   compute_alpha(s);
@@ -430,13 +427,9 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   }
   if (report) report->edges_checked = checked;
   if (path_cost == kInfinity) {
-    Evaluation result;
-    result.score.constraint_cost = count_cut_segments(s, report, checked);
-    if (report) {
-      report->edges_checked = checked;
-      report->score = result.score;
-    }
-    return result;
+    const int cuts = count_cut_segments(s, report, checked);
+    if (report) report->edges_checked = checked;
+    return infeasible(cuts, report);
   }
   for (std::size_t i = 0; i < n; ++i) {
     s.chosen[i] = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + s.path[i])];
