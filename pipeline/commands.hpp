@@ -8,6 +8,8 @@ namespace pipegrasp::cli {
 
 void add_validate_command(CLI::App& app);
 void add_ik_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 void add_cache_command(CLI::App& app);
 
 }  // namespace pipegrasp::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "pipegrasp 0.1.0");
   pipegrasp::cli::add_validate_command(app);
   pipegrasp::cli::add_ik_command(app);
+  pipegrasp::cli::add_evaluate_command(app);
+  pipegrasp::cli::add_run_command(app);
   pipegrasp::cli::add_cache_command(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,41 @@
+#pragma once
+// result.json (schemas/result.schema.yaml): the chosen grasp, its costs and the robot at every
+// waypoint. Field order and number formatting are fixed, so the same run writes the same bytes
+// apart from `seconds`.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "evaluate/evaluator.hpp"
+
+namespace pipegrasp::cli {
+
+struct TracePoint {
+  int iteration = 0;
+  std::uint64_t evaluations = 0;
+  evaluate::GraspScore best;
+};
+
+struct RunInfo {
+  std::string algorithm;                 ///< bees | ga | pso | exhaustive | evaluate
+  std::optional<std::string> strategy;   ///< bees only
+  std::optional<std::uint32_t> seed;
+  bool single_ik = false;
+  bool certified = false;
+  std::uint64_t evaluations = 0;
+  std::uint64_t cache_hits = 0;
+  double seconds = 0;
+  std::optional<int> iterations;
+  std::vector<TracePoint> trace;
+  std::optional<nlohmann::ordered_json> exhaustive;
+};
+
+/// The result document for grasp `g` of `problem`, with `report` its detailed evaluation.
+nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame::GridGrasp& g,
+                                   const evaluate::GraspReport& report, const RunInfo& run);
+
+}  // namespace pipegrasp::cli

@@ -1,0 +1,108 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: result.schema.yaml
+title: A pipegrasp result (result.json)
+description: >-
+  The grasp chosen for one order, its costs and the robot configuration at every waypoint.
+  Poses are 4 x 4 homogeneous matrices (rows) in metres, world frame; joints in radians.
+type: object
+additionalProperties: false
+required: [order, status, algorithm, strategy, seed, certified, grasp, cost, constraint_cost,
+           waypoints, evaluations, cache_hits, seconds]
+$defs:
+  matrix4:
+    type: array
+    minItems: 4
+    maxItems: 4
+    items: {type: array, minItems: 4, maxItems: 4, items: {type: number}}
+  grasp:
+    type: object
+    additionalProperties: false
+    required: [label, section, len_mm, phi_deg, theta_deg]
+    properties:
+      label: {type: string}
+      section: {type: string}
+      len_mm: {type: number, minimum: 0}
+      phi_deg: {type: number, minimum: -180, exclusiveMaximum: 180}
+      theta_deg: {enum: [0, 180]}
+  cost:
+    type: object
+    additionalProperties: false
+    required: [total, joint_motion, deformation_mm, manipulability, weights]
+    properties:
+      total: {type: [number, "null"]}
+      joint_motion: {type: number}
+      deformation_mm: {type: number}
+      manipulability: {type: number}
+      weights:
+        type: object
+        additionalProperties: false
+        required: [joint_motion, deformation, manipulability]
+        properties:
+          joint_motion: {type: number}
+          deformation: {type: number}
+          manipulability: {type: number}
+properties:
+  order: {type: string}
+  status: {enum: [optimal, infeasible]}
+  algorithm: {enum: [bees, ga, pso, exhaustive, evaluate]}
+  strategy: {type: [string, "null"]}
+  seed: {type: [integer, "null"]}
+  single_ik: {type: boolean}
+  certified: {type: boolean}
+  grasp: {$ref: "#/$defs/grasp"}
+  cost: {$ref: "#/$defs/cost"}
+  constraint_cost: {type: integer, minimum: 0}
+  waypoints:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [status, pipe_pose, tcp_pose, ik_solutions, free_solutions]
+      properties:
+        status: {enum: [ok, unreachable, colliding]}
+        contact: {type: string}
+        ik_solutions: {type: integer, minimum: 0}
+        free_solutions: {type: integer, minimum: 0}
+        pipe_pose: {$ref: "#/$defs/matrix4"}
+        tcp_pose: {$ref: "#/$defs/matrix4"}
+        joints_rad: {type: array, minItems: 6, maxItems: 6, items: {type: number}}
+        max_deformation_mm: {type: number}
+        force_manipulability: {type: number}
+  cut_segments: {type: array, items: {type: string}}
+  evaluations: {type: integer, minimum: 0}
+  cache_hits: {type: integer, minimum: 0}
+  seconds: {type: number, minimum: 0}
+  iterations: {type: integer, minimum: 0}
+  trace:
+    description: "best cost after each iteration, for the convergence plot"
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [iteration, evaluations, constraint_cost, total]
+      properties:
+        iteration: {type: integer}
+        evaluations: {type: integer}
+        constraint_cost: {type: integer}
+        total: {type: [number, "null"]}
+  exhaustive:
+    type: object
+    additionalProperties: false
+    required: [grid_size, reachable, full_evaluations, near_optimal]
+    properties:
+      grid_size: {type: integer}
+      reachable: {type: integer}
+      full_evaluations: {type: integer}
+      bounded: {type: integer}
+      near_optimal:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [grasp, total]
+          properties:
+            grasp: {type: string}
+            total: {type: number}
+      feasible: {type: integer}
+      feasible_share: {type: number}
+      regions: {type: array, items: {type: integer}}

@@ -1,0 +1,130 @@
+// `run` and `evaluate` end to end on a coarse copy of the paper's Pipe1 order: result.json
+// follows its schema, is deterministic, and does not depend on the number of threads.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/document.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class Run : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    work_ = fs::temp_directory_path() /
+            ("pipegrasp-run-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(work_);
+    fs::create_directories(work_ / "jobs");
+    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
+    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
+    std::string order = read_file(jobs / "pipe1.yaml");
+    order.replace(order.find("grid: {len_step_mm: 1, phi_step_deg: 1}"), 39, "grid: {len_step_mm: 25, phi_step_deg: 15}");
+    order.replace(order.find("optimiser: {algorithm: bees, strategy: str3, seed: 1}"), 53,
+                  "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 4}");
+    std::ofstream(work_ / "jobs" / "coarse.yaml") << order;
+  }
+  void TearDown() override { fs::remove_all(work_); }
+
+  int pipegrasp(const std::string& args, std::string* out = nullptr) {
+    const fs::path stdout_file = work_ / "stdout.txt";
+    const std::string command = "cd '" + work_.string() + "' && timeout 120 '" + PIPEGRASP_BINARY_DIR +
+                                "/pipegrasp' " + args + " >'" + stdout_file.string() + "' 2>'" +
+                                (work_ / "stderr.txt").string() + "'";
+    const int raw = std::system(command.c_str());
+    if (out) *out = read_file(stdout_file);
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+
+  nlohmann::json result(const std::string& out_dir) {
+    const fs::path file = work_ / out_dir / "pipe1-fiab" / "result.json";
+    const std::string text = read_file(file);
+    // The document follows schemas/result.schema.yaml (JSON is YAML).
+    const pipegrasp::Document doc = pipegrasp::Document::parse_unchecked(text, file.string());
+    EXPECT_NO_THROW(pipegrasp::check_against_schema(pipegrasp::root_field(doc), "result"));
+    nlohmann::json json = nlohmann::json::parse(text);
+    json.erase("seconds");
+    return json;
+  }
+
+  fs::path work_;
+};
+
+TEST_F(Run, BeesIsDeterministicAndIndependentOfThreads) {
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out a --threads 1"), 0) << read_file(work_ / "stderr.txt");
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out b --threads 2"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out c --threads 2"), 0);
+  const nlohmann::json a = result("a");
+  EXPECT_EQ(a, result("b"));
+  EXPECT_EQ(a, result("c"));
+  EXPECT_EQ(a["algorithm"], "bees");
+  EXPECT_EQ(a["strategy"], "str3");
+  EXPECT_EQ(a["iterations"], 4);
+  EXPECT_EQ(a["trace"].size(), 4u);
+  EXPECT_LE(a["evaluations"].get<int>(), 4 * 34);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out d --seed 2 --threads 2"), 0);
+  EXPECT_NE(a["trace"], result("d")["trace"]);
+}
+
+TEST_F(Run, ExhaustiveCertifiesTheBestOfTheGrid) {
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --out x --survey"), 0) << read_file(work_ / "stderr.txt");
+  const nlohmann::json x = result("x");
+  EXPECT_TRUE(x["certified"].get<bool>());
+  EXPECT_EQ(x["status"], "optimal");
+  const double optimum = x["cost"]["total"].get<double>();
+  // No metaheuristic run may beat it, and `evaluate` reproduces it.
+  for (const char* algo : {"bees", "ga", "pso"}) {
+    ASSERT_EQ(pipegrasp(std::string("run jobs/coarse.yaml --algo ") + algo + " --out " + algo), 0);
+    const nlohmann::json r = result(algo);
+    if (r["status"] == "optimal") {
+      EXPECT_GE(r["cost"]["total"].get<double>(), optimum) << algo;
+    }
+  }
+  std::string out;
+  ASSERT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp " + x["grasp"]["label"].get<std::string>(), &out), 0);
+  EXPECT_EQ(nlohmann::json::parse(out)["cost"]["total"].get<double>(), optimum);
+  const auto& survey = x["exhaustive"];
+  EXPECT_GT(survey["feasible"].get<int>(), 0);
+  EXPECT_GE(survey["near_optimal"].size(), 1u);
+}
+
+TEST_F(Run, AnOrderWithoutFeasibleGraspIsAnAnswer) {
+  std::string order = read_file(work_ / "jobs" / "coarse.yaml");
+  // The last pose far outside the container: never reachable.
+  const auto last = order.rfind("  - {position_mm: [");
+  order.replace(last, order.find('\n', last) - last, "  - {position_mm: [9000, 9000, 600], rpy_deg: [0, 0, 0]}");
+  std::ofstream(work_ / "jobs" / "coarse.yaml") << order;
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out n"), 0) << read_file(work_ / "stderr.txt");
+  const nlohmann::json n = result("n");
+  EXPECT_EQ(n["status"], "infeasible");
+  EXPECT_GE(n["constraint_cost"].get<int>(), 2);
+  EXPECT_EQ(n["waypoints"].back()["status"], "unreachable");
+  EXPECT_TRUE(n["cost"]["total"].is_null());
+}
+
+TEST_F(Run, BadGraspLabelsAreBadInput) {
+  EXPECT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp S9:0:0:0"), 2);
+  EXPECT_NE(read_file(work_ / "stderr.txt").find("--grasp: no section 'S9' in the pipe"), std::string::npos);
+  EXPECT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp S1:13:0:0"), 2);
+  EXPECT_NE(read_file(work_ / "stderr.txt").find("len 13 mm is not on the grid"), std::string::npos);
+  EXPECT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp S1:0:0:90"), 2);
+  EXPECT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp nonsense"), 2);
+}
+
+}  // namespace
