@@ -7,7 +7,7 @@
 // pipe's outer radius per pipe section), the static obstacles of the cell in an FCL broadphase
 // tree built once, and the allowed-collision matrix. CollisionWorkspace is the per-thread
 // scratch: FCL objects for the moving bodies, link poses, and the pipe's attachment to the TCP.
-// Nothing allocates per check.
+// The workspace allocates nothing per check (FCL's narrowphase allocates internally).
 //
 // What is checked, with the safety distance d (a pair passes when its bodies are at least d
 // apart):
