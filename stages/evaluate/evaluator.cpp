@@ -215,6 +215,22 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
   return result;
 }
 
+// 1 when the order checks approaches and the chosen path's approach or retreat fails, else 0.
+// Plans them also for an unchecked order when a report wants them.
+int approach_cost(State& s, const frame::GridGrasp& g, const std::vector<kinematics::Joints>& chosen,
+                  GraspReport* report) {
+  const bool checked = s.problem->order().approach.checked;
+  if (!checked && !report) return 0;
+  ApproachRetreat planned =
+      plan_approach_retreat(*s.problem, s.collision, s.ik, g, chosen.front(), chosen.back());
+  const int cost = checked && !planned.ok() ? 1 : 0;
+  if (report) {
+    report->approach_planned = true;
+    report->approach = std::move(planned);
+  }
+  return cost;
+}
+
 Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* report) {
   const Problem& p = *s.problem;
   const std::size_t n = p.waypoint_count();
@@ -260,6 +276,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
     }
   }
   if (cost > 0) return infeasible(cost, report);
+  if (approach_cost(s, g, chosen, report) > 0) return infeasible(1, report);
   const auto& w = p.weights();
   double path_cost = 0;
   for (std::size_t i = 1; i < n; ++i) {
@@ -434,6 +451,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   for (std::size_t i = 0; i < n; ++i) {
     s.chosen[i] = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + s.path[i])];
   }
+  if (approach_cost(s, g, s.chosen, report) > 0) return infeasible(1, report);
   Evaluation result = finish_feasible(s, g, path_cost, s.chosen, report);
   if (report) report->score = result.score;
   return result;

@@ -29,6 +29,14 @@
 // into its limits); no graph. A waypoint where it fails counts 2, one in collision 1, a
 // colliding segment 1.
 //
+// Approach and retreat (approach.hpp): once a grasp has a collision-free path, the straight
+// approach to waypoint 0 and the retreat from the last waypoint are planned from the chosen
+// configurations. When the order asks for checked approaches (approach.checked, the default),
+// a failed approach or retreat adds 1 to Cost(C), so the optimisers skip the grasp like any
+// other violation; the lower bound stays valid because this only ever makes a grasp worse.
+// With approach.checked false they are planned only when a report is asked for, and reported
+// without changing the score.
+//
 // Problem is immutable except for its deformation memo (thread-safe). EvaluationWorkspace is
 // per thread. Evaluating the same grasp gives bit-identical results in any thread, in any order.
 
@@ -41,6 +49,7 @@
 #include <Eigen/Geometry>
 
 #include "collision/collision_model.hpp"
+#include "evaluate/approach.hpp"
 #include "fea/deformation.hpp"
 #include "frame/pipe_frame.hpp"
 #include "kinematics/ik.hpp"
@@ -50,7 +59,8 @@ namespace pipegrasp::evaluate {
 
 /// Bump whenever a change to the evaluation can change any result: it is part of every cache
 /// key, so stale cached evaluations can never be reused.
-inline constexpr int kEvaluatorVersion = 1;
+/// 2: approach and retreat checks count in Cost(C).
+inline constexpr int kEvaluatorVersion = 2;
 
 /// The outcome of one grasp evaluation, as the optimisers compare them (Deb's rules).
 struct GraspScore {
@@ -87,6 +97,10 @@ struct GraspReport {
   std::vector<WaypointReport> waypoints;
   std::vector<std::string> cut_segments;  ///< "segment 3→4: link_4 vs cabinet_north (…)"
   int edges_checked = 0;
+  /// Whether `approach` was planned: only for grasps with a collision-free path.
+  bool approach_planned = false;
+  /// The approach and retreat of the chosen path (see approach.hpp).
+  ApproachRetreat approach;
 };
 
 /// What the evaluator needs of an order, built once.

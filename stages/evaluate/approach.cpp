@@ -1,0 +1,141 @@
+#include "evaluate/approach.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "evaluate/evaluator.hpp"
+
+namespace pipegrasp::evaluate {
+namespace {
+
+double squared_distance(const kinematics::Joints& a, const kinematics::Joints& b) {
+  double sum = 0;
+  for (std::size_t j = 0; j < a.size(); ++j) sum += (a[j] - b[j]) * (a[j] - b[j]);
+  return sum;
+}
+
+std::string millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f mm", metres * 1000.0);
+  return text;
+}
+
+// One straight leg: `end_q` at `end_pose`, samples outwards along −z of that pose.
+struct Leg {
+  const char* name;          // "approach" / "retreat"
+  const char* reference;     // "the grasp" / "the release"
+  bool outward_is_travel;    // retreat: travel order = outward order; approach: reversed
+};
+
+// Distance from the path end of the sample with travel index t.
+double distance_of(const Leg& leg, int t, int samples, double distance_m) {
+  const int outward = leg.outward_is_travel ? t : samples - t;
+  return distance_m * outward / samples;
+}
+
+std::string sample_text(const Leg& leg, int t, int samples, double distance_m) {
+  return std::string(leg.name) + " sample " + std::to_string(t) + " (" +
+         millimetres(distance_of(leg, t, samples, distance_m)) + " from " + leg.reference + ")";
+}
+
+LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collision, kinematics::IkSolutions& ik,
+                   const Leg& leg, const Eigen::Isometry3d& end_pose, const kinematics::Joints& end_q,
+                   collision::Phase phase, const ApproachCheckSettings& settings) {
+  const double distance = problem.order().approach.distance_m;
+  LegResult result;
+  if (!(distance > 0)) {
+    result.q = {end_q};
+    result.complete = true;
+    return result;
+  }
+  const int samples = std::max(1, static_cast<int>(std::ceil(distance / settings.step_m - 1e-9)));
+  result.samples = samples;
+  const Eigen::Vector3d back = -end_pose.linear().col(2);
+
+  // Outwards from the path's configuration, nearest solution to the previous sample each time.
+  std::vector<kinematics::Joints> outward{end_q};
+  for (int k = 1; k <= samples; ++k) {
+    Eigen::Isometry3d pose = end_pose;
+    pose.translation() += back * (distance * k / samples);
+    kinematics::solve_ik(problem.robot(), pose, ik);
+    const int t = leg.outward_is_travel ? k : samples - k;
+    if (ik.count == 0) {
+      result.ok = false;
+      result.failure = sample_text(leg, t, samples, distance) + ": no IK solution within the joint limits";
+      break;
+    }
+    const kinematics::Joints& previous = outward.back();
+    int best = 0;
+    double best_distance = squared_distance(ik.q[0], previous);
+    for (int c = 1; c < ik.count; ++c) {
+      const double d = squared_distance(ik.q[static_cast<std::size_t>(c)], previous);
+      if (d < best_distance) {
+        best_distance = d;
+        best = c;
+      }
+    }
+    const kinematics::Joints& q = ik.q[static_cast<std::size_t>(best)];
+    std::size_t worst_joint = 0;
+    for (std::size_t j = 1; j < q.size(); ++j) {
+      if (std::abs(q[j] - previous[j]) > std::abs(q[worst_joint] - previous[worst_joint])) worst_joint = j;
+    }
+    const double jump = std::abs(q[worst_joint] - previous[worst_joint]);
+    if (jump > settings.max_joint_jump_rad) {
+      char text[96];
+      std::snprintf(text, sizeof text, ": the nearest IK solution turns joint %zu by %.1f deg (branch not continuous)",
+                    worst_joint + 1, jump * 180.0 / M_PI);
+      result.ok = false;
+      result.failure = sample_text(leg, t, samples, distance) + text;
+      break;
+    }
+    outward.push_back(q);
+  }
+  result.q = outward;
+  if (!leg.outward_is_travel) std::reverse(result.q.begin(), result.q.end());
+  result.complete = static_cast<int>(outward.size()) == samples + 1;
+  if (!result.complete) return result;
+
+  const auto& model = problem.collision_model();
+  for (int t = 0; t <= samples; ++t) {
+    collision::Contact contact;
+    if (!collision.configuration_free(result.q[static_cast<std::size_t>(t)], phase, &contact)) {
+      result.ok = false;
+      result.failure = sample_text(leg, t, samples, distance) + ": " + model.describe(contact);
+      return result;
+    }
+  }
+  for (int t = 0; t < samples; ++t) {
+    collision::Contact contact;
+    if (!collision.segment_free(result.q[static_cast<std::size_t>(t)], result.q[static_cast<std::size_t>(t + 1)],
+                                phase, &contact)) {
+      result.ok = false;
+      result.failure = std::string(leg.name) + " samples " + std::to_string(t) + "->" + std::to_string(t + 1) + " (" +
+                       millimetres(distance_of(leg, t, samples, distance)) + " and " +
+                       millimetres(distance_of(leg, t + 1, samples, distance)) + " from " + leg.reference +
+                       "): " + model.describe(contact);
+      return result;
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+ApproachRetreat plan_approach_retreat(const Problem& problem, collision::CollisionWorkspace& collision,
+                                      kinematics::IkSolutions& ik, const frame::GridGrasp& g,
+                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q,
+                                      const ApproachCheckSettings& settings) {
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
+  const auto& trajectory = problem.order().trajectory;
+  ApproachRetreat result;
+  collision.detach_pipe();
+  result.approach = plan_leg(problem, collision, ik, Leg{"approach", "the grasp", false},
+                             trajectory.front() * grasp_pose, grasp_q, collision::Phase::at_fixture, settings);
+  if (settings.pipe_attached_on_retreat) collision.attach_pipe(grasp_pose.inverse(), g.section);
+  result.retreat = plan_leg(problem, collision, ik, Leg{"retreat", "the release", true},
+                            trajectory.back() * grasp_pose, release_q, collision::Phase::carrying, settings);
+  return result;
+}
+
+}  // namespace pipegrasp::evaluate

@@ -1,0 +1,95 @@
+#pragma once
+// The approach to the grasp and the retreat after release: the straight TCP motions that turn
+// the optimised path into a whole robot job (issue 8).
+//
+// Geometry. Let T_0 be the TCP pose at waypoint 0 (the grasp) and T_n the TCP pose at the last
+// waypoint (the release), z their TCP z axes (the approach direction, from the gripper into the
+// pipe) and d the order's approach.distance_m. The pre-grasp pose is T_0 moved by −d·z (the
+// orientation kept); the approach is the straight line pre-grasp → grasp; the retreat is the
+// straight line T_n → T_n moved by −d·z. Each line is sampled at most `step_m` apart (both ends
+// included); every sample gets the IK solution nearest (Euclidean in joint space) to the
+// configuration of its neighbour on the side of the path, so that the samples follow the
+// optimised path's IK branch: the approach is solved outwards from the grasp configuration and
+// then reversed, the retreat outwards from the release configuration. A sample whose nearest
+// solution moves some joint by more than `max_joint_jump_rad` from its neighbour counts as a
+// failure: the branch is not continuous along the line (a wrist flip), so the joint-interpolated
+// motion would leave it.
+//
+// Collision. Each sample is checked with configuration_free and each consecutive pair with
+// segment_free (joint-space motion at the collision model's resolution), with the order's
+// safety distance. The pipe is detached for both motions:
+// - on the way in the pipe rests on the fixture and does not move with the gripper; the
+//   collision model knows the pipe only as bodies carried at the TCP, so the robot and gripper
+//   are checked against the cell alone;
+// - the issue says the pipe is attached "on the way out only". We read "the way out" as the
+//   carry from the fixture to the release pose, which the evaluator already checks with the pipe
+//   attached: the gripper opens at the last waypoint before the retreat, so the pipe stays at
+//   the station and the gripper leaves without it. Checking the retreat with the pipe carried
+//   would drag a pipe that no longer moves through the jig it was placed in and reject sound
+//   grasps. `pipe_attached_on_retreat` gives the literal reading where a cell wants it.
+// Not checked, on either motion: the robot against the stationary pipe (it is not an obstacle of
+// the cell). Along the approach axis the open fingers straddle the pipe, so the gripper moves
+// away from or onto it along its own axis; links far from the TCP are not covered.
+//
+// The outcome is deterministic: the same problem, grasp and configurations give the same
+// samples, configurations and messages.
+
+#include <string>
+#include <vector>
+
+#include "collision/collision_model.hpp"
+#include "frame/pipe_frame.hpp"
+#include "kinematics/ik.hpp"
+
+namespace pipegrasp::evaluate {
+
+class Problem;
+
+struct ApproachCheckSettings {
+  /// Largest TCP distance (m, > 0) between consecutive samples of a line.
+  double step_m = 0.005;
+  /// Largest change of any joint (rad) between consecutive samples; beyond it the IK branch is
+  /// taken as discontinuous along the line.
+  double max_joint_jump_rad = 0.35;
+  /// Check the retreat with the pipe still carried at the TCP (see the top of this file).
+  bool pipe_attached_on_retreat = false;
+};
+
+/// One straight motion, approach or retreat.
+struct LegResult {
+  bool ok = true;
+  /// Empty when ok; otherwise one sentence naming the sample or the pair of samples and the
+  /// cause, e.g. "approach samples 3->4 (85 mm and 80 mm from the grasp): link_3 vs rail (4.2
+  /// mm)". Samples are numbered in travel order from 0.
+  std::string failure;
+  /// Configurations in travel order, both ends included: the approach from the pre-grasp
+  /// (front) to the grasp configuration (back), the retreat from the release configuration
+  /// (front) to the retracted pose (back), `samples` + 1 entries when `complete`. A sample
+  /// without a usable IK solution ends the list (and the leg fails); a failed collision check
+  /// does not, so that a job whose order does not ask for checked approaches can still be
+  /// exported.
+  std::vector<kinematics::Joints> q;
+  int samples = 0;          ///< number of intervals the line is cut into
+  bool complete = false;    ///< every sample has a configuration
+};
+
+struct ApproachRetreat {
+  LegResult approach;
+  LegResult retreat;
+  bool ok() const noexcept { return approach.ok && retreat.ok; }
+  /// The first failure ("" when ok): the approach's, else the retreat's.
+  const std::string& failure() const noexcept { return approach.ok ? retreat.failure : approach.failure; }
+};
+
+/// Builds and checks the approach and retreat of grasp `g` of `problem`, with `grasp_q` the
+/// chosen configuration at waypoint 0 and `release_q` the one at the last waypoint (both
+/// reaching their TCP poses). Uses `collision` and `ik` as scratch: on return the collision
+/// workspace's pipe is detached (or attached for the retreat when asked); callers that carry the
+/// pipe afterwards must attach it again. With approach.distance_m = 0 both legs are the single
+/// configuration given and pass.
+ApproachRetreat plan_approach_retreat(const Problem& problem, collision::CollisionWorkspace& collision,
+                                      kinematics::IkSolutions& ik, const frame::GridGrasp& g,
+                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q,
+                                      const ApproachCheckSettings& settings = {});
+
+}  // namespace pipegrasp::evaluate

@@ -1,0 +1,178 @@
+// Approach and retreat (evaluate/approach.hpp) on a constructed case: a free approach follows the
+// straight line along −z_tcp on the chosen IK branch; an obstacle placed on that line just
+// above the grasp blocks it, is reported by sample and colliding pair, and makes the grasp
+// infeasible only when the order asks for checked approaches.
+#include "evaluate/approach.hpp"
+#include "evaluate/evaluator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace pipegrasp::evaluate {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A jobs/ tree in a temporary directory: the shipped robots, a test cell with `obstacles`, and
+// one order with two waypoints below the robot.
+class ApproachScenario {
+ public:
+  ApproachScenario(const std::string& obstacles, const std::string& approach, const std::string& tag) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("pipegrasp-approach-" + std::to_string(::getpid()) + "-" + info->name() + "-" + tag) / "jobs";
+    fs::remove_all(root_.parent_path());
+    fs::create_directories(root_ / "cells");
+    fs::copy(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "robots", root_ / "robots", fs::copy_options::recursive);
+    std::ofstream(root_ / "cells" / "test.yaml")
+        << "id: test\nrobot_mount: {position_mm: [2000, 0, 2250], rpy_deg: [0, 0, 0]}\n"
+           "fixture: [rest]\nobstacles:\n"
+           "  - {name: rest, sphere: {radius_mm: 10}, pose: {position_mm: [-5000, 0, 0], rpy_deg: [0, 0, 0]}}\n"
+        << obstacles;
+    std::ofstream(root_ / "order.yaml")
+        << "id: test\nrobot: robots/abb_irb2400_10.yaml\ncell: cells/test.yaml\n"
+           "pipe:\n"
+           "  materials: [{name: cu, density_kg_m3: 8960, youngs_modulus_gpa: 110, shear_modulus_gpa: 40}]\n"
+           "  nodes: [{id: A, xyz_mm: [0, 0, 0]}, {id: B, xyz_mm: [200, 0, 0]}]\n"
+           "  sections: [{id: S1, from: A, to: B, od_mm: 12, id_mm: 10, material: cu}]\n"
+           "trajectory:\n"
+           "  - {position_mm: [1900, -700, 500], rpy_deg: [0, 0, 0]}\n"
+           "  - {position_mm: [1900, -650, 600], rpy_deg: [0, 0, 10]}\n"
+           "grid: {len_step_mm: 50, phi_step_deg: 30}\n"
+           "objective: {weights: {joint_motion: 0.5, deformation: 0.2, manipulability: 0.3}}\n"
+        << approach;
+    order_ = parse::load_order(root_ / "order.yaml");
+    cell_ = std::make_unique<collision::Cell>(collision::Cell::load(order_.cell_file, order_.allowed_root));
+    kinematics::RobotLoadOptions options;
+    options.allowed_root = order_.allowed_root;
+    options.world_T_mount = cell_->robot_mount();
+    robot_ = std::make_unique<kinematics::Robot>(kinematics::Robot::load(order_.robot_file, options));
+    problem_ = std::make_unique<Problem>(order_, *robot_, *cell_);
+  }
+  ~ApproachScenario() { fs::remove_all(root_.parent_path()); }
+  const Problem& problem() const { return *problem_; }
+  const kinematics::Robot& robot() const { return *robot_; }
+
+ private:
+  fs::path root_;
+  parse::Order order_;
+  std::unique_ptr<collision::Cell> cell_;
+  std::unique_ptr<kinematics::Robot> robot_;
+  std::unique_ptr<Problem> problem_;
+};
+
+TEST(Approach, FreeApproachFollowsTheStraightLineOnTheChosenBranch) {
+  const ApproachScenario scenario("", "approach: {distance_mm: 100, checked: true}\n", "free");
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  int checked = 0;
+  for (std::uint64_t index = 0; index < problem.grid().size() && checked < 5; index += 7) {
+    const frame::GridGrasp g = problem.grid().at(index);
+    GraspReport report;
+    const Evaluation e = evaluate(problem, workspace, g, {}, &report);
+    if (!e.score.feasible()) continue;
+    ++checked;
+    ASSERT_TRUE(report.approach_planned);
+    const ApproachRetreat& planned = report.approach;
+    EXPECT_TRUE(planned.ok()) << planned.failure();
+    ASSERT_TRUE(planned.approach.complete);
+    ASSERT_TRUE(planned.retreat.complete);
+    EXPECT_EQ(planned.approach.samples, 20);  // 100 mm at most 5 mm apart
+    ASSERT_EQ(planned.approach.q.size(), 21u);
+    ASSERT_EQ(planned.retreat.q.size(), 21u);
+    EXPECT_EQ(planned.approach.q.back(), report.waypoints.front().joints);
+    EXPECT_EQ(planned.retreat.q.front(), report.waypoints.back().joints);
+    const Eigen::Isometry3d grasp = report.waypoints.front().tcp_pose;
+    const Eigen::Isometry3d release = report.waypoints.back().tcp_pose;
+    const Eigen::Vector3d pre = grasp.translation() - 0.1 * grasp.linear().col(2);
+    EXPECT_LT((scenario.robot().tcp_pose(planned.approach.q.front()).translation() - pre).norm(), 1e-9);
+    const Eigen::Vector3d retracted = release.translation() - 0.1 * release.linear().col(2);
+    EXPECT_LT((scenario.robot().tcp_pose(planned.retreat.q.back()).translation() - retracted).norm(), 1e-9);
+    for (std::size_t k = 0; k < planned.approach.q.size(); ++k) {
+      const Eigen::Isometry3d tcp = scenario.robot().tcp_pose(planned.approach.q[k]);
+      const Eigen::Vector3d expected = pre + (grasp.translation() - pre) * (static_cast<double>(k) / 20.0);
+      EXPECT_LT((tcp.translation() - expected).norm(), 1e-9) << "sample " << k;
+      EXPECT_LT((tcp.linear() - grasp.linear()).norm(), 1e-9) << "sample " << k;
+      if (k > 0) {  // the same branch: small joint steps
+        for (std::size_t j = 0; j < 6; ++j) {
+          EXPECT_LT(std::abs(planned.approach.q[k][j] - planned.approach.q[k - 1][j]), 0.35);
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 0) << "no feasible grasp in the scenario";
+}
+
+TEST(Approach, ObstacleAboveTheGraspBlocksTheApproachAndIsReported) {
+  // Find grasps whose 400 mm approach is free, then put a small sphere on the approach line
+  // behind the TCP, beyond the gripper and wrist (which lie on that line at the grasp: the TCP is
+  // 165 mm in front of the flange, the wrist centre 85 mm behind it), and check the same grasp
+  // again. Where the sphere still touches the robot at the grasp itself, the next distance or
+  // grasp is tried: the case must block the approach only.
+  const std::string approach = "approach: {distance_mm: 400";
+  const ApproachScenario free("", approach + "}\n", "free");
+  EvaluationWorkspace workspace(free.problem());
+  int tried = 0, blocked = 0;
+  for (std::uint64_t index = 0; index < free.problem().grid().size() && blocked < 2 && tried < 40; index += 3) {
+    const frame::GridGrasp g = free.problem().grid().at(index);
+    GraspReport report;
+    if (!evaluate(free.problem(), workspace, g, {}, &report).score.feasible()) continue;
+    ASSERT_TRUE(report.approach.ok());  // checked: a feasible grasp has a free approach
+    const Eigen::Isometry3d grasp = report.waypoints.front().tcp_pose;
+    for (const double behind_m : {0.30, 0.35, 0.40}) {
+      ++tried;
+      const Eigen::Vector3d at = (grasp.translation() - behind_m * grasp.linear().col(2)) * 1000.0;
+      const std::string obstacle = "  - {name: blocker, sphere: {radius_mm: 5}, pose: {position_mm: [" +
+                                   std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
+                                   std::to_string(at.z()) + "], rpy_deg: [0, 0, 0]}}\n";
+      const std::string tag = std::to_string(index) + "-" + std::to_string(static_cast<int>(behind_m * 1000));
+      const ApproachScenario unchecked(obstacle, approach + ", checked: false}\n", "unchecked" + tag);
+      EvaluationWorkspace w1(unchecked.problem());
+      GraspReport r1;
+      if (!evaluate(unchecked.problem(), w1, g, {}, &r1).score.feasible()) continue;  // hit at the grasp
+      ASSERT_TRUE(r1.approach_planned);
+      ASSERT_FALSE(r1.approach.approach.ok) << "the sphere on the approach line was not hit";
+      // (The release pose is 100 mm above the grasp, so the retreat may meet the sphere too.)
+      const std::string& failure = r1.approach.failure();
+      EXPECT_EQ(failure.rfind("approach sample", 0), 0u) << failure;
+      EXPECT_NE(failure.find("blocker"), std::string::npos) << failure;
+      EXPECT_NE(failure.find("from the grasp"), std::string::npos) << failure;
+
+      // Checked (the default): the same grasp is one violation, with and without a report.
+      const ApproachScenario checked(obstacle, approach + "}\n", "checked" + tag);
+      EvaluationWorkspace w2(checked.problem());
+      GraspReport r2;
+      EXPECT_EQ(evaluate(checked.problem(), w2, g, {}, &r2).score.constraint_cost, 1);
+      EXPECT_EQ(r2.score.constraint_cost, 1);
+      EXPECT_EQ(r2.approach.failure(), failure);
+      EXPECT_EQ(evaluate(checked.problem(), w2, g).score.constraint_cost, 1);
+      ++blocked;
+      break;
+    }
+  }
+  EXPECT_GT(blocked, 0) << "no constructed case: " << tried << " placements tried";
+}
+
+TEST(Approach, ZeroDistanceIsTheGraspItself) {
+  const ApproachScenario scenario("", "approach: {distance_mm: 0}\n", "zero");
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  for (std::uint64_t index = 0; index < problem.grid().size(); ++index) {
+    const frame::GridGrasp g = problem.grid().at(index);
+    GraspReport report;
+    if (!evaluate(problem, workspace, g, {}, &report).score.feasible()) continue;
+    EXPECT_TRUE(report.approach.ok());
+    ASSERT_EQ(report.approach.approach.q.size(), 1u);
+    EXPECT_EQ(report.approach.approach.q.front(), report.waypoints.front().joints);
+    EXPECT_EQ(report.approach.retreat.q.front(), report.waypoints.back().joints);
+    return;
+  }
+  FAIL() << "no feasible grasp";
+}
+
+}  // namespace
+}  // namespace pipegrasp::evaluate
