@@ -3,66 +3,16 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "evaluate/parallel.hpp"
-#include "optimise/exhaustive.hpp"
-#include "optimise/optimiser.hpp"
 #include "order_context.hpp"
+#include "order_outputs.hpp"
+#include "order_run.hpp"
 #include "result_json.hpp"
 
 namespace pipegrasp::cli {
-namespace {
-
-// The best grasp by Deb's rules (then grid index) over the whole grid: the answer for an
-// order without a feasible grasp, where no bound can prune.
-frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations) {
-  const frame::GraspGrid& grid = problem.grid();
-  evaluate::ParallelEvaluator evaluator(problem, threads);
-  constexpr std::uint64_t kBatch = 4096;
-  std::vector<frame::GridGrasp> grasps;
-  std::vector<evaluate::GraspScore> scores;
-  frame::GridGrasp best = grid.at(0);
-  evaluate::GraspScore best_score;
-  best_score.constraint_cost = std::numeric_limits<int>::max();
-  for (std::uint64_t start = 0; start < grid.size(); start += kBatch) {
-    const std::uint64_t count = std::min(kBatch, grid.size() - start);
-    grasps.resize(count);
-    scores.resize(count);
-    for (std::uint64_t i = 0; i < count; ++i) grasps[i] = grid.at(start + i);
-    evaluator.evaluate(grasps, scores);
-    for (std::uint64_t i = 0; i < count; ++i) {
-      if (evaluate::better(scores[i], best_score)) {
-        best_score = scores[i];
-        best = grasps[i];
-      }
-    }
-  }
-  evaluations = grid.size();
-  return best;
-}
-
-nlohmann::ordered_json exhaustive_json(const evaluate::Problem& problem, const optimise::ExhaustiveResult& r) {
-  nlohmann::ordered_json doc{{"grid_size", r.grid_size},
-                             {"reachable", r.reachable},
-                             {"full_evaluations", r.full_evaluations},
-                             {"bounded", r.bounded}};
-  nlohmann::ordered_json near = nlohmann::ordered_json::array();
-  for (const auto& n : r.near_optimal) {
-    near.push_back({{"grasp", problem.grid().label(problem.pipe(), n.grasp)}, {"total", n.score.total}});
-  }
-  doc["near_optimal"] = std::move(near);
-  if (r.surveyed) {
-    doc["feasible"] = r.feasible;
-    doc["feasible_share"] = static_cast<double>(r.feasible) / static_cast<double>(r.grid_size);
-    doc["regions"] = r.region_sizes;
-  }
-  return doc;
-}
-
-}  // namespace
 
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string order, root, out = "out", algo, strategy;
+    std::string order, root, out = "out", algo, strategy, cache{cache::kDefaultCachePath};
     std::optional<std::uint32_t> seed;
     bool single_ik = false, survey = false;
     int threads = 0;
@@ -80,6 +30,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--threads", options->threads, "evaluation threads (default: all cores)");
   cmd->add_option("--out", options->out, "output directory (default: out)");
   cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");
+  cmd->add_option("--cache", options->cache,
+                  "evaluation cache file, or off (default: " + std::string(cache::kDefaultCachePath) + ")");
   cmd->callback([options] {
     const auto started = std::chrono::steady_clock::now();
     const OrderContext context = load_order_context(options->order, options->root);
@@ -90,51 +42,23 @@ void add_run_command(CLI::App& app) {
     if (options->seed) settings.seed = *options->seed;
     const int threads = options->threads > 0 ? options->threads
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    evaluate::EvaluationOptions evaluation;
-    evaluation.single_ik = options->single_ik;
-
-    RunInfo run;
-    run.algorithm = settings.algorithm;
-    run.single_ik = options->single_ik;
-    frame::GridGrasp best;
-    if (settings.algorithm == "exhaustive") {
-      if (options->single_ik) {
-        throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
-      }
-      optimise::ExhaustiveSettings exhaustive;
-      exhaustive.threads = threads;
-      exhaustive.survey = options->survey;
-      const optimise::ExhaustiveResult result = optimise::exhaustive(problem, exhaustive);
-      run.certified = result.found;
-      run.evaluations = result.full_evaluations;
-      run.exhaustive = exhaustive_json(problem, result);
-      best = result.found ? result.best.grasp : best_infeasible(problem, threads, run.evaluations);
-    } else {
-      run.strategy = settings.algorithm == "bees" ? std::optional<std::string>(settings.strategy) : std::nullopt;
-      run.seed = settings.seed;
-      evaluate::ParallelEvaluator evaluator(problem, threads, evaluation);
-      const optimise::OptimiserResult result = optimise::optimise(
-          problem.pipe(), problem.grid(), settings,
-          [&](std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores) {
-            evaluator.evaluate(grasps, scores);
-          });
-      best = result.best;
-      run.evaluations = result.evaluations;
-      run.iterations = result.iterations;
-      for (const auto& entry : result.trace) {
-        evaluate::GraspScore score;
-        score.constraint_cost = entry.best_constraint_cost;
-        score.total = entry.best_total;
-        run.trace.push_back({entry.iteration, entry.evaluations, score});
-      }
-    }
-    evaluate::EvaluationWorkspace workspace(problem);
-    evaluate::GraspReport report;
-    evaluate::evaluate(problem, workspace, best, evaluation, &report);
+    OrderRunSettings run_settings;
+    run_settings.optimiser = settings;
+    run_settings.threads = threads;
+    run_settings.single_ik = options->single_ik;
+    run_settings.survey = options->survey;
+    cache::MemoStore store = open_cache(options->cache);
+    run_settings.store = &store;
+    OrderRunOutcome outcome = run_order(context, run_settings);
+    store.flush();
+    RunInfo& run = outcome.run;
+    const frame::GridGrasp& best = outcome.best;
+    const evaluate::GraspReport& report = outcome.report;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto doc = result_json(problem, best, report, run);
     const std::filesystem::path file = std::filesystem::path(options->out) / context.order.id / "result.json";
     write_file_atomically(file, doc.dump(2) + "\n");
+    write_order_outputs(problem, best, report, doc, file.parent_path());
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "
               << doc["grasp"]["label"].get<std::string>() << " cost "
               << (report.score.feasible() ? std::to_string(report.score.total) : "-") << " constraint "

@@ -11,5 +11,7 @@ void add_ik_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_cache_command(CLI::App& app);
+void add_batch_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace pipegrasp::cli

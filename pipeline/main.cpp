@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   pipegrasp::cli::add_evaluate_command(app);
   pipegrasp::cli::add_run_command(app);
   pipegrasp::cli::add_cache_command(app);
+  pipegrasp::cli::add_batch_command(app);
+  pipegrasp::cli::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -34,6 +34,7 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
   const evaluate::GraspScore& score = report.score;
   nlohmann::ordered_json doc;
   doc["order"] = problem.order().id;
+  doc["order_file"] = problem.order().file.generic_string();
   doc["status"] = score.feasible() ? "optimal" : "infeasible";
   doc["algorithm"] = run.algorithm;
   doc["strategy"] = run.strategy ? nlohmann::ordered_json(*run.strategy) : nlohmann::ordered_json(nullptr);
@@ -69,6 +70,22 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
   }
   doc["waypoints"] = std::move(waypoints);
   if (!report.cut_segments.empty()) doc["cut_segments"] = report.cut_segments;
+  {
+    const auto& settings = problem.order().approach;
+    nlohmann::ordered_json approach{{"checked", settings.checked}, {"distance_mm", settings.distance_m * 1000.0}};
+    if (!report.approach_planned) {
+      approach["status"] = "not_planned";
+    } else {
+      const auto& planned = report.approach;
+      approach["status"] = planned.ok() ? "ok" : "failed";
+      approach["approach_ok"] = planned.approach.ok;
+      approach["retreat_ok"] = planned.retreat.ok;
+      if (!planned.ok()) approach["failure"] = planned.failure();
+      approach["approach_samples"] = planned.approach.samples;
+      approach["retreat_samples"] = planned.retreat.samples;
+    }
+    doc["approach"] = std::move(approach);
+  }
   doc["evaluations"] = run.evaluations;
   doc["cache_hits"] = run.cache_hits;
   doc["seconds"] = run.seconds;

@@ -43,6 +43,9 @@ $defs:
           manipulability: {type: number}
 properties:
   order: {type: string}
+  order_file:
+    description: "the order file as given to the command (relative to its working directory); `pipegrasp export` reads it unless --order is given"
+    type: string
   status: {enum: [optimal, infeasible]}
   algorithm: {enum: [bees, ga, pso, exhaustive, evaluate]}
   strategy: {type: [string, "null"]}
@@ -69,8 +72,31 @@ properties:
         max_deformation_mm: {type: number}
         force_manipulability: {type: number}
   cut_segments: {type: array, items: {type: string}}
+  approach:
+    description: >-
+      The straight approach to waypoint 0 and the retreat from the last waypoint (the order's
+      approach settings). not_planned: the grasp has no collision-free path. With checked true a
+      failed approach or retreat makes the grasp infeasible (constraint cost + 1).
+    type: object
+    additionalProperties: false
+    required: [checked, distance_mm, status]
+    properties:
+      checked: {type: boolean}
+      distance_mm: {type: number, minimum: 0}
+      status: {enum: [ok, failed, not_planned]}
+      approach_ok: {type: boolean}
+      retreat_ok: {type: boolean}
+      failure: {type: string}
+      approach_samples: {type: integer, minimum: 0}
+      retreat_samples: {type: integer, minimum: 0}
   evaluations: {type: integer, minimum: 0}
   cache_hits: {type: integer, minimum: 0}
+  input_hash:
+    description: >-
+      Written by `pipegrasp batch`: digest of the order file, its evaluation context and the
+      optimiser settings; a rerun skips the order while it is unchanged.
+    type: string
+    pattern: "^[0-9a-f]{32}$"
   seconds: {type: number, minimum: 0}
   iterations: {type: integer, minimum: 0}
   trace:

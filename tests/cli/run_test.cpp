@@ -60,6 +60,7 @@ class Run : public ::testing::Test {
     EXPECT_NO_THROW(pipegrasp::check_against_schema(pipegrasp::root_field(doc), "result"));
     nlohmann::json json = nlohmann::json::parse(text);
     json.erase("seconds");
+    json.erase("cache_hits");  // the second and later runs reuse the first run's cache
     return json;
   }
 

@@ -1,0 +1,184 @@
+#include "order_run.hpp"
+
+#include <iostream>
+#include <limits>
+
+#include "cache_keys.hpp"
+#include "core/input_error.hpp"
+#include "optimise/exhaustive.hpp"
+#include "optimise/optimiser.hpp"
+
+namespace pipegrasp::cli {
+namespace {
+
+// The best grasp by Deb's rules (then grid index) over the whole grid: the answer for an
+// order without a feasible grasp, where no bound can prune.
+frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations) {
+  const frame::GraspGrid& grid = problem.grid();
+  evaluate::ParallelEvaluator evaluator(problem, threads);
+  constexpr std::uint64_t kBatch = 4096;
+  std::vector<frame::GridGrasp> grasps;
+  std::vector<evaluate::GraspScore> scores;
+  frame::GridGrasp best = grid.at(0);
+  evaluate::GraspScore best_score;
+  best_score.constraint_cost = std::numeric_limits<int>::max();
+  for (std::uint64_t start = 0; start < grid.size(); start += kBatch) {
+    const std::uint64_t count = std::min(kBatch, grid.size() - start);
+    grasps.resize(count);
+    scores.resize(count);
+    for (std::uint64_t i = 0; i < count; ++i) grasps[i] = grid.at(start + i);
+    evaluator.evaluate(grasps, scores);
+    for (std::uint64_t i = 0; i < count; ++i) {
+      if (evaluate::better(scores[i], best_score)) {
+        best_score = scores[i];
+        best = grasps[i];
+      }
+    }
+  }
+  evaluations = grid.size();
+  return best;
+}
+
+nlohmann::ordered_json exhaustive_json(const evaluate::Problem& problem, const optimise::ExhaustiveResult& r) {
+  nlohmann::ordered_json doc{{"grid_size", r.grid_size},
+                             {"reachable", r.reachable},
+                             {"full_evaluations", r.full_evaluations},
+                             {"bounded", r.bounded}};
+  nlohmann::ordered_json near = nlohmann::ordered_json::array();
+  for (const auto& n : r.near_optimal) {
+    near.push_back({{"grasp", problem.grid().label(problem.pipe(), n.grasp)}, {"total", n.score.total}});
+  }
+  doc["near_optimal"] = std::move(near);
+  if (r.surveyed) {
+    doc["feasible"] = r.feasible;
+    doc["feasible_share"] = static_cast<double>(r.feasible) / static_cast<double>(r.grid_size);
+    doc["regions"] = r.region_sizes;
+  }
+  return doc;
+}
+
+}  // namespace
+
+cache::MemoStore open_cache(const std::string& option) {
+  if (option == "off") return cache::MemoStore::disabled();
+  try {
+    cache::MemoStore store = cache::MemoStore::open(option);
+    for (const auto& warning : store.warnings()) std::cerr << "pipegrasp: warning: " << warning << '\n';
+    return store;
+  } catch (const cache::CacheVersionError& e) {
+    std::cerr << "pipegrasp: warning: " << e.what() << "; going on without the cache\n";
+    return cache::MemoStore::disabled();
+  } catch (const cache::CacheError& e) {
+    throw InputError({option}, "--cache", e.what());
+  }
+}
+
+CachedEvaluator::CachedEvaluator(const evaluate::Problem& problem, int threads,
+                                 evaluate::EvaluationOptions options, cache::MemoStore* store,
+                                 std::string context)
+    : problem_(problem),
+      evaluator_(problem, threads, options),
+      store_(store != nullptr && store->enabled() ? store : nullptr),
+      context_(std::move(context)) {}
+
+void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
+                                 std::span<evaluate::GraspScore> scores) {
+  requested_ += grasps.size();
+  if (store_ == nullptr) {
+    evaluator_.evaluate(grasps, scores);
+    if (on_batch) on_batch(requested_);
+    return;
+  }
+  const frame::GraspGrid& grid = problem_.grid();
+  indices_.resize(grasps.size());
+  for (std::size_t i = 0; i < grasps.size(); ++i) indices_[i] = static_cast<std::int64_t>(grid.index_of(grasps[i]));
+  misses_.clear();
+  miss_at_.clear();
+  try {
+    const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      std::optional<evaluate::GraspScore> score;
+      if (found[i]) score = decode_score(*found[i]);
+      if (score) {
+        scores[i] = *score;
+        ++hits_;
+      } else {
+        misses_.push_back(grasps[i]);
+        miss_at_.push_back(i);
+      }
+    }
+  } catch (const cache::CacheError& e) {
+    std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
+    store_ = nullptr;
+    evaluator_.evaluate(grasps, scores);
+    if (on_batch) on_batch(requested_);
+    return;
+  }
+  if (!misses_.empty()) {
+    miss_scores_.resize(misses_.size());
+    evaluator_.evaluate(misses_, miss_scores_);
+    for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
+    try {
+      for (std::size_t j = 0; j < misses_.size(); ++j) {
+        store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]],
+                    encode_score(miss_scores_[j]));
+      }
+      store_->flush();
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache write failed, going on without the cache: " << e.what() << '\n';
+      store_ = nullptr;
+    }
+  }
+  if (on_batch) on_batch(requested_);
+}
+
+OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& settings) {
+  const evaluate::Problem& problem = *context.problem;
+  const parse::OptimiserSettings& optimiser = settings.optimiser;
+  evaluate::EvaluationOptions evaluation;
+  evaluation.single_ik = settings.single_ik;
+
+  OrderRunOutcome outcome;
+  outcome.context_key = context_key(context.order, *context.robot, *context.cell, settings.single_ik);
+  RunInfo& run = outcome.run;
+  run.algorithm = optimiser.algorithm;
+  run.single_ik = settings.single_ik;
+  if (optimiser.algorithm == "exhaustive") {
+    if (settings.single_ik) {
+      throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
+    }
+    optimise::ExhaustiveSettings exhaustive;
+    exhaustive.threads = settings.threads;
+    exhaustive.survey = settings.survey;
+    const optimise::ExhaustiveResult result = optimise::exhaustive(problem, exhaustive);
+    run.certified = result.found;
+    run.evaluations = result.full_evaluations;
+    run.exhaustive = exhaustive_json(problem, result);
+    outcome.best = result.found ? result.best.grasp : best_infeasible(problem, settings.threads, run.evaluations);
+  } else {
+    run.strategy = optimiser.algorithm == "bees" ? std::optional<std::string>(optimiser.strategy) : std::nullopt;
+    run.seed = optimiser.seed;
+    CachedEvaluator evaluator(problem, settings.threads, evaluation, settings.store, outcome.context_key);
+    evaluator.on_batch = settings.progress;
+    const optimise::OptimiserResult result = optimise::optimise(
+        problem.pipe(), problem.grid(), optimiser,
+        [&](std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores) {
+          evaluator(grasps, scores);
+        });
+    outcome.best = result.best;
+    run.evaluations = result.evaluations;
+    run.cache_hits = evaluator.hits();
+    run.iterations = result.iterations;
+    for (const auto& entry : result.trace) {
+      evaluate::GraspScore score;
+      score.constraint_cost = entry.best_constraint_cost;
+      score.total = entry.best_total;
+      run.trace.push_back({entry.iteration, entry.evaluations, score});
+    }
+  }
+  evaluate::EvaluationWorkspace workspace(problem);
+  evaluate::evaluate(problem, workspace, outcome.best, evaluation, &outcome.report);
+  return outcome;
+}
+
+}  // namespace pipegrasp::cli

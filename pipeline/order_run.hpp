@@ -1,0 +1,83 @@
+#pragma once
+// Optimising one loaded order, with grasp evaluations memoised in the cache: what `run` and
+// `batch` share. The caller writes the outputs.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "cache/memo_store.hpp"
+#include "evaluate/parallel.hpp"
+#include "order_context.hpp"
+#include "result_json.hpp"
+
+namespace pipegrasp::cli {
+
+/// An optimise::BatchEvaluator that looks every grasp up in the memo store (one get_many per
+/// batch), evaluates only the misses with an evaluate::ParallelEvaluator, stores them and
+/// flushes once per batch. Because a stored score is the exact bytes of an earlier evaluation
+/// of the same key (cache_keys.hpp), the scores are bit-identical with a cold, warm or disabled
+/// cache. A store failure after open (disk full, lock timeout) is reported once on stderr and
+/// the evaluator carries on without the cache, with the same results.
+///
+/// Not thread-safe: one per optimiser run; the store itself may be shared between runs.
+class CachedEvaluator {
+ public:
+  /// `store` may be null or disabled (then every grasp is evaluated). `context` is the
+  /// order's context_key(); it must match `problem` and `options.single_ik`.
+  CachedEvaluator(const evaluate::Problem& problem, int threads, evaluate::EvaluationOptions options,
+                  cache::MemoStore* store, std::string context);
+
+  void operator()(std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores);
+
+  std::uint64_t hits() const noexcept { return hits_; }
+  std::uint64_t requested() const noexcept { return requested_; }
+  /// Called after every batch with the number of grasps requested so far (for progress).
+  std::function<void(std::uint64_t requested)> on_batch;
+
+ private:
+  const evaluate::Problem& problem_;
+  evaluate::ParallelEvaluator evaluator_;
+  cache::MemoStore* store_;
+  std::string context_;
+  std::uint64_t hits_ = 0, requested_ = 0;
+  // Scratch reused between batches.
+  std::vector<std::int64_t> indices_;
+  std::vector<frame::GridGrasp> misses_;
+  std::vector<std::size_t> miss_at_;
+  std::vector<evaluate::GraspScore> miss_scores_;
+};
+
+/// Opens the evaluation cache named by a --cache option: "off" gives MemoStore::disabled();
+/// otherwise the file is opened (created, or recovered with a warning on stderr, as
+/// MemoStore::open does). A cache written by a newer pipegrasp is left untouched and the run
+/// goes on without a cache, with a warning. Any other file that cannot be opened is bad input
+/// (InputError naming --cache).
+cache::MemoStore open_cache(const std::string& option);
+
+struct OrderRunSettings {
+  parse::OptimiserSettings optimiser;  ///< the order's, with command-line overrides applied
+  int threads = 1;                     ///< evaluation threads (≥ 1)
+  bool single_ik = false;
+  bool survey = false;                 ///< exhaustive only
+  cache::MemoStore* store = nullptr;   ///< null: no cache
+  /// Called after every evaluation batch with the order's grasp count so far.
+  std::function<void(std::uint64_t evaluations)> progress;
+};
+
+struct OrderRunOutcome {
+  frame::GridGrasp best;
+  evaluate::GraspReport report;  ///< the detailed evaluation of `best`
+  RunInfo run;                   ///< everything but `seconds`
+  std::string context_key;
+};
+
+/// Optimises `context`'s order as `settings` say (the metaheuristics through CachedEvaluator;
+/// the exhaustive search uncached, since its bounded evaluations are not complete scores) and
+/// evaluates the best grasp in detail. Throws InputError for settings the order cannot use
+/// (--single-ik with exhaustive).
+OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& settings);
+
+}  // namespace pipegrasp::cli

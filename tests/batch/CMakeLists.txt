@@ -1,0 +1,14 @@
+# `pipegrasp batch` and the cached `run`, as a user runs them: reruns, changed inputs, kill -9,
+# concurrent processes on one cache, shards and merge. The tests read caches with MemoStore.
+if(TARGET pipegrasp)
+  pipegrasp_add_test(batch_tests SOURCES batch_test.cpp LIBS pipegrasp_cache pipegrasp_core
+                     nlohmann_json::nlohmann_json)
+  add_dependencies(batch_tests pipegrasp)
+  # The context key itself, with an injected evaluator version: compiled from pipeline/.
+  pipegrasp_add_test(cache_key_tests
+    SOURCES cache_key_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp
+            ${PROJECT_SOURCE_DIR}/pipeline/order_context.cpp
+    LIBS pipegrasp_cache pipegrasp_parse pipegrasp_kinematics pipegrasp_collision
+         pipegrasp_fea pipegrasp_evaluate)
+  target_include_directories(cache_key_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+endif()

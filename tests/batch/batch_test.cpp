@@ -1,0 +1,317 @@
+// `pipegrasp run --cache` and `pipegrasp batch` end to end on small, coarse orders in a temporary
+// jobs/ tree: cache reuse and invalidation per input, resuming, kill -9, concurrent processes on
+// one cache, shards + merge, and exit statuses.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cache/memo_store.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+// Drops the fields that may differ between equivalent runs: timings and how much came from the
+// cache or an earlier run.
+json without_volatile(json doc) {
+  if (doc.is_object()) {
+    for (const char* key : {"seconds", "cache_hits", "skipped"}) doc.erase(key);
+    if (doc.contains("counts")) doc["counts"].erase("skipped");
+    for (auto& [key, value] : doc.items()) value = without_volatile(value);
+  } else if (doc.is_array()) {
+    for (auto& value : doc) value = without_volatile(value);
+  }
+  return doc;
+}
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    work_ = fs::temp_directory_path() / ("pipegrasp-batch-" + std::to_string(::getpid()) + "-" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(work_);
+    fs::create_directories(work_ / "jobs");
+    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
+    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
+    base_ = read_file(jobs / "pipe1.yaml");
+    replace_once(base_, "robot: robots/", "robot: ../robots/");
+    replace_once(base_, "cell: cells/", "cell: ../cells/");
+    replace_once(base_, "grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 25, phi_step_deg: 15}");
+    replace_once(base_, "optimiser: {algorithm: bees, strategy: str3, seed: 1}",
+                 "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 3}");
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(work_);
+  }
+
+  // A coarse Pipe1 order with another id (and optionally seed) in jobs/<dir>/<name>.yaml.
+  void order(const std::string& dir, const std::string& id, int seed = 1,
+             const std::function<void(std::string&)>& edit = {}) {
+    std::string text = base_;
+    replace_once(text, "id: pipe1-fiab", "id: " + id);
+    replace_once(text, "seed: 1,", "seed: " + std::to_string(seed) + ",");
+    if (edit) edit(text);
+    write(work_ / "jobs" / dir / (id + ".yaml"), text);
+  }
+
+  int pipegrasp(const std::string& args, const std::string& tag = "cmd") {
+    const std::string command = "cd '" + work_.string() + "' && timeout 120 '" + PIPEGRASP_BINARY_DIR +
+                                "/pipegrasp' " + args + " >'" + tag + ".stdout' 2>'" + tag + ".stderr'";
+    const int raw = std::system(command.c_str());
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+  std::string stderr_of(const std::string& tag = "cmd") { return read_file(work_ / (tag + ".stderr")); }
+  json load(const fs::path& relative) { return json::parse(read_file(work_ / relative)); }
+
+  fs::path work_;
+  std::string base_;
+};
+
+// --- run --cache ---------------------------------------------------------------------------
+
+TEST_F(Batch, RerunHitsTheCacheForEveryGraspAndGivesTheSameResult) {
+  order("a", "p");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out cold"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out warm"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache off --out off"), 0) << stderr_of();
+  const json cold = load("cold/p/result.json"), warm = load("warm/p/result.json"), off = load("off/p/result.json");
+  EXPECT_EQ(cold["cache_hits"], 0);
+  EXPECT_GT(warm["evaluations"].get<int>(), 0);
+  EXPECT_EQ(warm["cache_hits"], warm["evaluations"]);
+  EXPECT_EQ(off["cache_hits"], 0);
+  EXPECT_EQ(without_volatile(cold), without_volatile(warm));
+  EXPECT_EQ(without_volatile(cold), without_volatile(off));
+}
+
+TEST_F(Batch, EveryInputOfTheEvaluationChangesTheKeyAndNothingElseDoes) {
+  order("a", "p");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out o"), 0) << stderr_of();
+  const int evaluations = load("o/p/result.json")["evaluations"];
+  struct Change {
+    std::string name;
+    std::function<void(std::string&)> edit;
+    std::string extra_args;
+    bool same_key;
+  };
+  auto field = [](std::string from, std::string to) {
+    return [from, to](std::string& text) { replace_once(text, from, to); };
+  };
+  const std::vector<Change> changes = {
+      {"pipe geometry", field("{id: N7, xyz_mm: [200, -200, 250]}", "{id: N7, xyz_mm: [200, -200, 251]}"), "", false},
+      {"material", field("density_kg_m3: 8960", "density_kg_m3: 8961"), "", false},
+      {"trajectory pose", field("[1200, -650, 746]", "[1200, -650, 747]"), "", false},
+      {"safety distance", field("safety_distance_mm: 10", "safety_distance_mm: 11"), "", false},
+      {"resolution", field("max_joint_step_deg: 1}", "max_joint_step_deg: 2}"), "", false},
+      {"fea element", field("max_element_mm: 25", "max_element_mm: 20"), "", false},
+      {"weights", field("ahp: [[1, 6, 2], [\"1/6\", 1, \"1/4\"], [\"1/2\", 4, 1]]", "ahp: [[1, 5, 2], [\"1/5\", 1, \"1/4\"], [\"1/2\", 4, 1]]"), "", false},
+      {"grid step", field("len_step_mm: 25", "len_step_mm: 20"), "", false},
+      {"approach distance", [](std::string& t) { t += "approach: {distance_mm: 110, checked: true}\n"; }, "", false},
+      {"approach checked", [](std::string& t) { t += "approach: {distance_mm: 100, checked: false}\n"; }, "", false},
+      {"single-ik", {}, " --single-ik", false},
+      {"id only", {}, "", true},
+      {"seed", field("seed: 1,", "seed: 5,"), "", true},
+      {"optimiser", field("strategy: str3", "strategy: str1"), "", true},
+      {"export and comments", [](std::string& t) { replace_once(t, "export: [rapid, csv, report]", "export: [csv]"); t = "# another comment\n" + t; }, "", true},
+  };
+  int n = 0;
+  for (const Change& change : changes) {
+    const std::string id = "q" + std::to_string(n++);
+    order("a", id, 1, change.edit);
+    ASSERT_EQ(pipegrasp("run jobs/a/" + id + ".yaml --cache c.sqlite --out o" + change.extra_args), 0)
+        << change.name << ": " << stderr_of();
+    const json result = load("o/" + id + "/result.json");
+    if (change.same_key) {
+      EXPECT_GT(result["cache_hits"].get<int>(), 0) << change.name;
+      if (change.name == "id only") {
+        EXPECT_EQ(result["cache_hits"], evaluations);
+      }
+    } else {
+      EXPECT_EQ(result["cache_hits"], 0) << change.name;
+    }
+  }
+  // Files referenced by the order: their contents count, even a comment.
+  const std::string urdf = "jobs/robots/urdf/abb_irb2400.urdf";
+  write(work_ / urdf, read_file(work_ / urdf) + "<!-- edited -->\n");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out u"), 0) << stderr_of();
+  EXPECT_EQ(load("u/p/result.json")["cache_hits"], 0) << "URDF contents";
+  write(work_ / "jobs/cells/fiab.yaml", read_file(work_ / "jobs/cells/fiab.yaml") + "# edited\n");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out v"), 0) << stderr_of();
+  EXPECT_EQ(load("v/p/result.json")["cache_hits"], 0) << "cell contents";
+  write(work_ / "jobs/robots/abb_irb2400_10.yaml", read_file(work_ / "jobs/robots/abb_irb2400_10.yaml") + "# edited\n");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out w"), 0) << stderr_of();
+  EXPECT_EQ(load("w/p/result.json")["cache_hits"], 0) << "robot file contents";
+}
+
+// --- batch ---------------------------------------------------------------------------------
+
+TEST_F(Batch, ExitStatusesAndSummaryRows) {
+  order("ok", "good");
+  order("bad", "good");
+  write(work_ / "jobs/bad/broken.yaml", "id: broken\n");
+  write(work_ / "jobs/bad/robots/not-an-order.yaml", "anything: 1\n");  // skipped directory
+  ASSERT_EQ(pipegrasp("batch jobs/ok --out out-ok --cache c.sqlite"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("batch jobs/bad --out out-bad --cache c.sqlite"), 2) << stderr_of();
+  const json summary = load("out-bad/summary.json");
+  ASSERT_EQ(summary["rows"].size(), 2u);
+  EXPECT_EQ(summary["exit_status"], 2);
+  EXPECT_EQ(summary["rows"][0]["file"], "broken.yaml");
+  EXPECT_EQ(summary["rows"][0]["status"], "invalid");
+  EXPECT_NE(summary["rows"][0]["error"].get<std::string>().find("broken.yaml:"), std::string::npos);
+  EXPECT_EQ(summary["rows"][1]["status"], "ok");
+  EXPECT_TRUE(fs::exists(work_ / "out-bad/good/result.json"));
+  EXPECT_TRUE(fs::exists(work_ / "out-bad/summary.md"));
+  // An internal failure (here: the result's directory is taken by a file) is status 1 and
+  // does not stop the other orders.
+  order("fail", "blocked");
+  order("fail", "fine");
+  write(work_ / "out-fail/blocked", "not a directory");
+  ASSERT_EQ(pipegrasp("batch jobs/fail --out out-fail --cache c.sqlite"), 1) << stderr_of();
+  const json failed = load("out-fail/summary.json");
+  EXPECT_EQ(failed["rows"][0]["status"], "error");
+  EXPECT_EQ(failed["rows"][1]["status"], "ok");
+  // Bad options are bad input.
+  EXPECT_EQ(pipegrasp("batch jobs/ok --out x --shard 0/2"), 2);
+  EXPECT_EQ(pipegrasp("batch jobs/ok --out x --shard 3/2"), 2);
+  EXPECT_EQ(pipegrasp("batch jobs/ok --out x --shard 1-2"), 2);
+  EXPECT_EQ(pipegrasp("batch jobs/missing --out x"), 2);
+}
+
+TEST_F(Batch, RerunSkipsUnchangedOrdersAndRedoesChangedOnes) {
+  order("b", "one");
+  order("b", "two", 2);
+  ASSERT_EQ(pipegrasp("batch jobs/b --out out --cache c.sqlite --jobs 2"), 0) << stderr_of();
+  const json first = load("out/summary.json");
+  const std::string one = read_file(work_ / "out/one/result.json");
+  ASSERT_EQ(pipegrasp("batch jobs/b --out out --cache c.sqlite"), 0) << stderr_of();
+  const json second = load("out/summary.json");
+  EXPECT_EQ(second["counts"]["skipped"], 2);
+  EXPECT_EQ(without_volatile(first), without_volatile(second));
+  EXPECT_EQ(read_file(work_ / "out/one/result.json"), one);
+  order("b", "two", 3);
+  ASSERT_EQ(pipegrasp("batch jobs/b --out out --cache c.sqlite"), 0) << stderr_of();
+  const json third = load("out/summary.json");
+  EXPECT_TRUE(third["rows"][0]["skipped"].get<bool>());
+  EXPECT_FALSE(third["rows"][1]["skipped"].get<bool>());
+  // Results do not depend on --jobs.
+  ASSERT_EQ(pipegrasp("batch jobs/b --out out1 --cache off --jobs 1"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("batch jobs/b --out out2 --cache off --jobs 2"), 0) << stderr_of();
+  EXPECT_EQ(without_volatile(load("out1/summary.json"))["rows"], without_volatile(load("out2/summary.json"))["rows"]);
+}
+
+TEST_F(Batch, KilledBatchesResumeToTheSameSummaryAndLeaveAGoodCache) {
+  for (const char* id : {"k1", "k2", "k3"}) order("k", id, id[1] - '0');
+  ASSERT_EQ(pipegrasp("batch jobs/k --out ref --cache ref.sqlite"), 0) << stderr_of();
+  const json reference = without_volatile(load("ref/summary.json"));
+  const double seconds = load("ref/summary.json")["seconds"];
+  std::mt19937 random(20240607);
+  std::uniform_real_distribution<double> when(0.02, std::max(0.1, seconds));
+  for (int round = 0; round < 10; ++round) {
+    const std::string out = "kill" + std::to_string(round), cache = out + ".sqlite";
+    const double delay = when(random);
+    const std::string command = "cd '" + work_.string() + "' && timeout -s KILL " + std::to_string(delay) + " '" +
+                                PIPEGRASP_BINARY_DIR + "/pipegrasp' batch jobs/k --out " + out + " --cache " + cache +
+                                " >/dev/null 2>&1";
+    (void)std::system(command.c_str());
+    if (fs::exists(work_ / cache)) {
+      auto store = pipegrasp::cache::MemoStore::open(work_ / cache);
+      EXPECT_TRUE(store.warnings().empty()) << round;
+      EXPECT_TRUE(store.verify().ok) << round;
+    }
+    ASSERT_EQ(pipegrasp("batch jobs/k --out " + out + " --cache " + cache), 0) << stderr_of();
+    EXPECT_EQ(without_volatile(load(out + "/summary.json")), reference) << "killed after " << delay << " s";
+    auto store = pipegrasp::cache::MemoStore::open(work_ / cache);
+    EXPECT_TRUE(store.verify().ok);
+  }
+}
+
+TEST_F(Batch, ConcurrentBatchesOnOneCacheAgree) {
+  for (const char* id : {"c1", "c2", "c3"}) order("c", id, id[1] - '0');
+  const std::string binary = std::string(PIPEGRASP_BINARY_DIR) + "/pipegrasp";
+  std::string script = "cd '" + work_.string() + "' && (";
+  for (int p = 0; p < 3; ++p) {
+    script += "('" + binary + "' batch jobs/c --out out" + std::to_string(p) +
+              " --cache shared.sqlite --threads 1 >/dev/null 2>err" + std::to_string(p) + "; echo $? >rc" +
+              std::to_string(p) + ") & ";
+  }
+  script += "wait)";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  for (int p = 0; p < 3; ++p) {
+    const std::string n = std::to_string(p);
+    EXPECT_EQ(read_file(work_ / ("rc" + n)), "0\n") << read_file(work_ / ("err" + n));
+    EXPECT_EQ(without_volatile(load("out" + n + "/summary.json")), without_volatile(load("out0/summary.json")));
+    for (const char* id : {"c1", "c2", "c3"}) {
+      EXPECT_EQ(without_volatile(load("out" + n + "/" + id + "/result.json")),
+                without_volatile(load(std::string("out0/") + id + "/result.json")));
+    }
+  }
+  auto store = pipegrasp::cache::MemoStore::open(work_ / "shared.sqlite");
+  EXPECT_TRUE(store.verify().ok);
+  EXPECT_EQ(store.counters().put_conflicts, 0u);
+}
+
+TEST_F(Batch, ShardsPlusMergeEqualOneProcess) {
+  // Two orders share a context (same pipe, other seed), so the single process reuses entries.
+  for (const char* id : {"s1", "s2", "s3", "s4"}) order("s", id, id[1] - '0');
+  order("s", "s5", 1, [](std::string& t) { replace_once(t, "safety_distance_mm: 10", "safety_distance_mm: 12"); });
+  ASSERT_EQ(pipegrasp("batch jobs/s --out single --cache single.sqlite"), 0) << stderr_of();
+  json rows = json::array();
+  for (int k = 1; k <= 3; ++k) {
+    const std::string shard = std::to_string(k);
+    ASSERT_EQ(pipegrasp("batch jobs/s --out shard" + shard + " --cache cache/shard-" + shard + ".sqlite --shard " +
+                        shard + "/3"),
+              0)
+        << stderr_of();
+    const json summary = load("shard" + shard + "/summary.json");
+    for (const auto& row : summary["rows"]) rows.push_back(row);
+    ASSERT_EQ(pipegrasp("cache --cache merged.sqlite merge cache/shard-" + shard + ".sqlite"), 0) << stderr_of();
+  }
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["file"] < b["file"]; });
+  EXPECT_EQ(without_volatile(rows), without_volatile(load("single/summary.json")["rows"]));
+  auto merged = pipegrasp::cache::MemoStore::open(work_ / "merged.sqlite");
+  auto single = pipegrasp::cache::MemoStore::open(work_ / "single.sqlite");
+  const auto merged_records = merged.dump();
+  EXPECT_GT(merged_records.size(), 0u);
+  EXPECT_EQ(merged_records, single.dump());
+}
+
+TEST_F(Batch, SlurmScriptRunsOnAOneNodeCluster) {
+  if (std::system("command -v sbatch >/dev/null 2>&1") != 0) GTEST_SKIP() << "sbatch is not installed";
+  for (const char* id : {"n1", "n2"}) order("nightly", id, id[1] - '0');
+  const std::string script = std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/slurm/nightly.sbatch";
+  const std::string command = "cd '" + work_.string() + "' && PIPEGRASP='" + PIPEGRASP_BINARY_DIR +
+                              "/pipegrasp' JOBS_DIR=jobs/nightly OUT_DIR=out SHARDS=2 '" + script +
+                              "' --submit --wait >slurm.log 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(work_ / "slurm.log");
+  EXPECT_TRUE(fs::exists(work_ / "out/shard-1/summary.json"));
+  EXPECT_TRUE(fs::exists(work_ / "cache/pipegrasp.sqlite"));
+}
+
+}  // namespace
