@@ -41,6 +41,7 @@
 #include "cache_keys.hpp"
 #include "commands.hpp"
 #include "core/input_error.hpp"
+#include "export/report.hpp"
 #include "order_context.hpp"
 #include "order_outputs.hpp"
 #include "order_run.hpp"
@@ -258,6 +259,36 @@ std::string summary_markdown(const std::vector<Row>& rows, const nlohmann::order
   return md.str();
 }
 
+// summary.html: the same table, each order linked to its report where one was written.
+std::string summary_html(const std::vector<Row>& rows, const nlohmann::ordered_json& summary, const fs::path& out) {
+  using exporter::html_escape;
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Batch summary</title>\n"
+       << "<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}"
+       << "td,th{border:1px solid #ccc;padding:.25em .5em;text-align:left}td.n{text-align:right}"
+       << ".ok{color:#060}.infeasible{color:#a60}.invalid,.error{color:#a00}</style>\n</head>\n<body>\n"
+       << "<h1>Batch summary</h1>\n<p><code>" << html_escape(summary["dir"].get<std::string>()) << "</code>, shard "
+       << html_escape(summary["shard"].get<std::string>()) << ": " << html_escape(summary["outcome"].get<std::string>())
+       << " (exit status " << summary["exit_status"].get<int>() << ").</p>\n<table>\n<tr><th>file</th><th>id</th>"
+       << "<th>status</th><th>grasp</th><th>cost</th><th>evaluations</th><th>cache hits</th><th>seconds</th><th>error</th></tr>\n";
+  for (const Row& r : rows) {
+    std::ostringstream cost;
+    if (r.cost) cost << std::setprecision(10) << *r.cost;
+    else if (r.constraint_cost) cost << "constraint " << *r.constraint_cost;
+    std::string id = html_escape(r.id.value_or(""));
+    if (r.id && fs::exists(out / *r.id / "report.html")) {
+      id = "<a href=\"" + html_escape(*r.id) + "/report.html\">" + id + "</a>";
+    }
+    html << "<tr><td>" << html_escape(r.file) << "</td><td>" << id << "</td><td class=\"" << r.status << "\">"
+         << r.status << (r.skipped ? " (skipped)" : "") << "</td><td>" << html_escape(r.grasp.value_or(""))
+         << "</td><td class=\"n\">" << cost.str() << "</td><td class=\"n\">" << r.evaluations
+         << "</td><td class=\"n\">" << r.cache_hits << "</td><td class=\"n\">" << std::fixed << std::setprecision(2)
+         << r.seconds << std::defaultfloat << "</td><td>" << html_escape(r.error.value_or("")) << "</td></tr>\n";
+  }
+  html << "</table>\n</body>\n</html>\n";
+  return html.str();
+}
+
 void fill_from_result(Row& row, const nlohmann::ordered_json& doc) {
   row.status = doc.at("status").get<std::string>() == "optimal" ? "ok" : "infeasible";
   row.grasp = doc.at("grasp").at("label").get<std::string>();
@@ -405,6 +436,7 @@ int run_batch(const BatchOptions& options) {
   const fs::path out = options.out;
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   write_file_atomically(out / "summary.md", summary_markdown(rows, summary));
+  write_file_atomically(out / "summary.html", summary_html(rows, summary, out));
   std::cout << (out / "summary.json").string() << ": " << rows.size() << " orders, " << counts["ok"] << " ok, "
             << counts["infeasible"] << " infeasible, " << counts["invalid"] << " invalid, " << counts["error"]
             << " error, " << skipped << " skipped as unchanged; " << outcome << '\n';
@@ -416,7 +448,7 @@ int run_batch(const BatchOptions& options) {
 void add_batch_command(CLI::App& app) {
   auto options = std::make_shared<BatchOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "batch", "Run every order in DIR and write OUT/<order id>/result.json, OUT/summary.json and OUT/summary.md");
+      "batch", "Run every order in DIR and write OUT/<order id>/result.json, OUT/summary.json, .md and .html");
   cmd->add_option("DIR", options->dir, "directory of orders (searched recursively)")->required();
   cmd->add_option("--out", options->out, "output directory")->required();
   cmd->add_option("--cache", options->cache,

@@ -21,21 +21,6 @@ std::string fixed(double value, int decimals) {
   return number(value, format);
 }
 
-std::string escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 struct Series {
   std::vector<double> x, y;
@@ -48,8 +33,8 @@ std::string line_plot(const std::string& id, const std::string& title, const std
   std::ostringstream svg;
   svg << "<svg id=\"" << id << "\" class=\"plot\" width=\"" << W
       << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\">\n"
-      << "<title>" << escape(title) << "</title>\n"
-      << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" class=\"t\">" << escape(title) << "</text>\n";
+      << "<title>" << html_escape(title) << "</title>\n"
+      << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" class=\"t\">" << html_escape(title) << "</text>\n";
   if (series.x.empty()) {
     svg << "<text x=\"" << W / 2 << "\" y=\"" << H / 2 << "\" text-anchor=\"middle\">no data</text>\n</svg>\n";
     return svg.str();
@@ -71,9 +56,9 @@ std::string line_plot(const std::string& id, const std::string& title, const std
         << "<text x=\"" << number(px(xv), "%.2f") << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">"
         << number(xv, "%.4g") << "</text>\n";
   }
-  svg << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">" << escape(x_label)
+  svg << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">" << html_escape(x_label)
       << "</text>\n<text x=\"14\" y=\"" << (T + H - B) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 14 "
-      << (T + H - B) / 2 << ")\">" << escape(y_label) << "</text>\n<polyline class=\"line\" points=\"";
+      << (T + H - B) / 2 << ")\">" << html_escape(y_label) << "</text>\n<polyline class=\"line\" points=\"";
   for (std::size_t i = 0; i < series.x.size(); ++i) {
     if (steps && i > 0) svg << number(px(series.x[i]), "%.2f") << ',' << number(py(series.y[i - 1]), "%.2f") << ' ';
     svg << number(px(series.x[i]), "%.2f") << ',' << number(py(series.y[i]), "%.2f") << ' ';
@@ -179,17 +164,17 @@ std::string render_report_html(const ReportData& d) {
   const bool feasible = d.status == "optimal";
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<title>pipegrasp report: " << escape(d.order_id) << "</title>\n<style>\n" << kStyle << "</style>\n</head>\n<body>\n"
-    << "<h1>Order " << escape(d.order_id) << "</h1>\n"
+    << "<title>pipegrasp report: " << html_escape(d.order_id) << "</title>\n<style>\n" << kStyle << "</style>\n</head>\n<body>\n"
+    << "<h1>Order " << html_escape(d.order_id) << "</h1>\n"
     << "<svg width=\"0\" height=\"0\" style=\"position:absolute\" aria-hidden=\"true\"><defs><marker id=\"arrow\" "
        "viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto-start-reverse\">"
        "<path d=\"M0,0 L10,5 L0,10 z\" fill=\"#2ca02c\"/></marker></defs></svg>\n";
 
   h << "<h2>Summary</h2>\n<table id=\"summary\">\n"
-    << "<tr><th>status</th><td class=\"s " << (feasible ? "ok" : "fail") << "\">" << escape(d.status) << "</td></tr>\n"
-    << "<tr><th>robot</th><td class=\"s\">" << escape(d.robot) << "</td></tr>\n"
-    << "<tr><th>grasp</th><td class=\"s\">" << escape(d.grasp_label) << "</td></tr>\n"
-    << "<tr><th>algorithm</th><td class=\"s\">" << escape(d.algorithm) << (d.certified ? " (certified optimum)" : "")
+    << "<tr><th>status</th><td class=\"s " << (feasible ? "ok" : "fail") << "\">" << html_escape(d.status) << "</td></tr>\n"
+    << "<tr><th>robot</th><td class=\"s\">" << html_escape(d.robot) << "</td></tr>\n"
+    << "<tr><th>grasp</th><td class=\"s\">" << html_escape(d.grasp_label) << "</td></tr>\n"
+    << "<tr><th>algorithm</th><td class=\"s\">" << html_escape(d.algorithm) << (d.certified ? " (certified optimum)" : "")
     << ", " << d.evaluations << " evaluations</td></tr>\n"
     << "<tr><th>constraint cost</th><td>" << d.constraint_cost << "</td></tr>\n"
     << "<tr><th>total cost</th><td>" << (d.total ? number(*d.total, "%.6f") : std::string("-")) << "</td></tr>\n";
@@ -203,11 +188,11 @@ std::string render_report_html(const ReportData& d) {
   }
   h << "<tr><th>approach / retreat (" << fixed(d.approach_distance_mm, 1) << " mm, "
     << (d.approach_checked ? "checked" : "not required") << ")</th><td class=\"s "
-    << (d.approach_status == "failed" ? "fail" : "ok") << "\">" << escape(d.approach_status)
-    << (d.approach_failure.empty() ? "" : ": " + escape(d.approach_failure)) << "</td></tr>\n";
+    << (d.approach_status == "failed" ? "fail" : "ok") << "\">" << html_escape(d.approach_status)
+    << (d.approach_failure.empty() ? "" : ": " + html_escape(d.approach_failure)) << "</td></tr>\n";
   if (!d.program_files.empty()) {
     h << "<tr><th>programs</th><td class=\"s\">";
-    for (std::size_t i = 0; i < d.program_files.size(); ++i) h << (i ? ", " : "") << escape(d.program_files[i]);
+    for (std::size_t i = 0; i < d.program_files.size(); ++i) h << (i ? ", " : "") << html_escape(d.program_files[i]);
     h << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -220,11 +205,11 @@ std::string render_report_html(const ReportData& d) {
         h << "<li>waypoint " << i << ": unreachable (no IK solution within the joint limits)</li>\n";
       } else if (w.status == "colliding") {
         h << "<li>waypoint " << i << ": every one of " << w.ik_solutions << " IK solutions collides, e.g. "
-          << escape(w.contact) << "</li>\n";
+          << html_escape(w.contact) << "</li>\n";
       }
     }
-    for (const auto& cut : d.cut_segments) h << "<li>" << escape(cut) << "</li>\n";
-    if (d.approach_status == "failed") h << "<li>" << escape(d.approach_failure) << "</li>\n";
+    for (const auto& cut : d.cut_segments) h << "<li>" << html_escape(cut) << "</li>\n";
+    if (d.approach_status == "failed") h << "<li>" << html_escape(d.approach_failure) << "</li>\n";
     h << "</ul>\n";
   }
 
@@ -235,7 +220,7 @@ std::string render_report_html(const ReportData& d) {
   for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
     const auto& w = d.waypoints[i];
     h << "<tr" << (w.status == "ok" ? "" : " class=\"bad\"") << "><td>" << i << "</td><td class=\"s\">"
-      << escape(w.status) << (w.contact.empty() ? "" : ": " + escape(w.contact)) << "</td><td>" << w.ik_solutions
+      << html_escape(w.status) << (w.contact.empty() ? "" : ": " + html_escape(w.contact)) << "</td><td>" << w.ik_solutions
       << "</td><td>" << w.free_solutions << "</td>";
     if (w.joints_rad) {
       h << "<td>" << number(w.max_deformation_mm, "%.6f") << "</td><td>" << number(w.force_manipulability, "%.6f")
@@ -288,6 +273,22 @@ std::string render_report_html(const ReportData& d) {
     << pipe_view(d.pipe, 1, 2, "Side", scale) << "</div>\n";
   h << "<p>Generated by pipegrasp.</p>\n</body>\n</html>\n";
   return h.str();
+}
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace pipegrasp::exporter

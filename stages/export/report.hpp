@@ -91,4 +91,7 @@ double sag_scale(const ReportPipe& pipe);
 /// The complete page (UTF-8, '\n' line ends).
 std::string render_report_html(const ReportData& data);
 
+/// `text` with &, <, >, " and ' replaced by HTML character references.
+std::string html_escape(const std::string& text);
+
 }  // namespace pipegrasp::exporter

@@ -188,6 +188,11 @@ TEST_F(Batch, ExitStatusesAndSummaryRows) {
   EXPECT_EQ(summary["rows"][1]["status"], "ok");
   EXPECT_TRUE(fs::exists(work_ / "out-bad/good/result.json"));
   EXPECT_TRUE(fs::exists(work_ / "out-bad/summary.md"));
+  // summary.html links the reports the orders asked for (export: [..., report]).
+  EXPECT_TRUE(fs::exists(work_ / "out-bad/good/report.html"));
+  const std::string html = read_file(work_ / "out-bad/summary.html");
+  EXPECT_NE(html.find("<a href=\"good/report.html\">good</a>"), std::string::npos) << html;
+  EXPECT_NE(html.find("broken.yaml"), std::string::npos);
   // An internal failure (here: the result's directory is taken by a file) is status 1 and
   // does not stop the other orders.
   order("fail", "blocked");
