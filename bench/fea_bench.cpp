@@ -1,5 +1,5 @@
 // FEA stage micro-benchmarks on the paper's Pipe1 (copper OD 12 / ID 10, 25 mm elements,
-// ≈300 DOF). Targets (issue 5): one grasp position build + factor + 3 solves ≤ 60 µs median;
+// ≈300 DOF). Targets: one grasp position build + factor + 3 solves ≤ 60 µs median;
 // every position of Pipe1 on the 1 mm grid ≤ 0.2 s.
 
 #include <benchmark/benchmark.h>

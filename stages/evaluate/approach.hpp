@@ -1,6 +1,6 @@
 #pragma once
 // The approach to the grasp and the retreat after release: the straight TCP motions that turn
-// the optimised path into a whole robot job (issue 8).
+// the optimised path into a whole robot job.
 //
 // Geometry. Let T_0 be the TCP pose at waypoint 0 (the grasp) and T_n the TCP pose at the last
 // waypoint (the release), z their TCP z axes (the approach direction, from the gripper into the
@@ -21,10 +21,9 @@
 // - on the way in the pipe rests on the fixture and does not move with the gripper; the
 //   collision model knows the pipe only as bodies carried at the TCP, so the robot and gripper
 //   are checked against the cell alone;
-// - the issue says the pipe is attached "on the way out only". We read "the way out" as the
-//   carry from the fixture to the release pose, which the evaluator already checks with the pipe
-//   attached: the gripper opens at the last waypoint before the retreat, so the pipe stays at
-//   the station and the gripper leaves without it. Checking the retreat with the pipe carried
+// - the pipe travels attached only on the carry from the fixture to the release pose, which
+//   the evaluator already checks with the pipe attached: the gripper opens at the last waypoint
+//   before the retreat, so the pipe stays at the station and the gripper leaves without it. Checking the retreat with the pipe carried
 //   would drag a pipe that no longer moves through the jig it was placed in and reject sound
 //   grasps. `pipe_attached_on_retreat` gives the literal reading where a cell wants it.
 // Not checked, on either motion: the robot against the stationary pipe (it is not an obstacle of

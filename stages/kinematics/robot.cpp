@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr std::size_t kMaxUrdfBytes = 16u << 20;
-constexpr double kConsistencyTolerance = 1e-9;  // m and rad, the bound
+constexpr double kConsistencyTolerance = 1e-9;  // m and rad
 constexpr std::uint64_t kConsistencySeed = 0x5eed'0003'c0ffee11ULL;
 
 // ----- small geometry helpers -----------------------------------------------------------------

@@ -27,7 +27,7 @@ TEST(FeaClosedForm, CantileverTransverseTipDeflectionAndSlope) {
   const double w = t.w_per_g * kG, L = 0.4, EI = t.E * t.I;
   const auto u = r.displacement(1, {0, 0, -kG});
   EXPECT_LT(rel_err(u(2), -w * L * L * L * L / (8 * EI)), kTol);
-  EXPECT_NEAR(-u(2) * 1000.0, 0.167616256, 0.5e-9);  // the printed value, mm
+  EXPECT_NEAR(-u(2) * 1000.0, 0.167616256, 0.5e-9);  // the specified closed-form value, mm
   // A downward tip on a +x cantilever is a positive rotation about y.
   EXPECT_LT(rel_err(u(4), w * L * L * L / (6 * EI)), kTol);
   EXPECT_LE(std::abs(u(0)) + std::abs(u(1)) + std::abs(u(3)) + std::abs(u(5)),
@@ -117,7 +117,7 @@ TEST(FeaClosedForm, LFrameBendingAndTorsion) {
   EXPECT_LT(rel_err(r.displacement(tip, {0, 0, -kG})(2), lf.uz()), kTol);
   EXPECT_LT(rel_err(r.displacement(tip, {-kG, 0, 0})(0), lf.ux()), kTol);
   EXPECT_LT(rel_err(r.displacement(tip, {0, -kG, 0})(1), lf.uy()), kTol);
-  // The printed values (mm), to their printed digits.
+  // The specified values (mm), to their printed digits.
   EXPECT_NEAR(r.displacement(tip, {0, 0, -kG})(2) * 1000.0, -0.244222122, 0.5e-9);
   EXPECT_NEAR(r.displacement(tip, {-kG, 0, 0})(0) * 1000.0, -0.073416, 0.5e-6);
   EXPECT_NEAR(r.displacement(tip, {0, -kG, 0})(1) * 1000.0, -0.147335, 0.5e-6);

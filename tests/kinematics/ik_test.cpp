@@ -14,7 +14,7 @@ namespace {
 
 using test::shipped;
 
-constexpr double kTolerance = 1e-9;  // m and rad: the bound for every solution
+constexpr double kTolerance = 1e-9;  // m and rad, for every solution
 
 class IkTest : public ::testing::TestWithParam<std::string> {
  protected:
