@@ -11,16 +11,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using pipegrasp::cli_test::read_file;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -42,13 +39,8 @@ class Export : public ::testing::Test {
   static void SetUpTestSuite() {
     work_ = fs::temp_directory_path() / ("pipegrasp-export-" + std::to_string(::getpid()));
     fs::remove_all(work_);
-    fs::create_directories(work_ / "jobs");
-    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
-    std::string order = read_file(jobs / "pipe1.yaml");
-    order.replace(order.find("grid: {len_step_mm: 1, phi_step_deg: 1}"), 39, "grid: {len_step_mm: 25, phi_step_deg: 15}");
-    order.replace(order.find("optimiser: {algorithm: bees, strategy: str3, seed: 1}"), 53,
-                  "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 4}");
+    pipegrasp::cli_test::copy_robots_and_cells(work_ / "jobs");
+    const std::string order = pipegrasp::cli_test::coarse_pipe1_order();
     std::ofstream(work_ / "jobs" / "coarse.yaml") << order;
     std::ofstream(work_ / "jobs" / "krl.yaml") << wrong_vendor_order(order);
     run_status_ = pipegrasp("run jobs/coarse.yaml --out out --threads 2 --cache off");
@@ -56,13 +48,9 @@ class Export : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(work_); }
 
   static int pipegrasp(const std::string& args, std::string* out = nullptr) {
-    const fs::path stdout_file = work_ / "stdout.txt";
-    const std::string command = "cd '" + work_.string() + "' && timeout 300 '" + PIPEGRASP_BINARY_DIR +
-                                "/pipegrasp' " + args + " >'" + stdout_file.string() + "' 2>'" +
-                                (work_ / "stderr.txt").string() + "'";
-    const int raw = std::system(command.c_str());
-    if (out) *out = read_file(stdout_file);
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const int status = pipegrasp::cli_test::run_pipegrasp(work_, args, 300);
+    if (out) *out = read_file(work_ / "stdout.txt");
+    return status;
   }
   static std::string stderr_text() { return read_file(work_ / "stderr.txt"); }
 

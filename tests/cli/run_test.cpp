@@ -11,18 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
 #include "core/document.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using pipegrasp::cli_test::read_file;
 
 class Run : public ::testing::Test {
  protected:
@@ -31,25 +27,15 @@ class Run : public ::testing::Test {
             ("pipegrasp-run-" + std::to_string(::getpid()) + "-" +
              ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(work_);
-    fs::create_directories(work_ / "jobs");
-    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
-    std::string order = read_file(jobs / "pipe1.yaml");
-    order.replace(order.find("grid: {len_step_mm: 1, phi_step_deg: 1}"), 39, "grid: {len_step_mm: 25, phi_step_deg: 15}");
-    order.replace(order.find("optimiser: {algorithm: bees, strategy: str3, seed: 1}"), 53,
-                  "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 4}");
-    std::ofstream(work_ / "jobs" / "coarse.yaml") << order;
+    pipegrasp::cli_test::copy_robots_and_cells(work_ / "jobs");
+    std::ofstream(work_ / "jobs" / "coarse.yaml") << pipegrasp::cli_test::coarse_pipe1_order();
   }
   void TearDown() override { fs::remove_all(work_); }
 
   int pipegrasp(const std::string& args, std::string* out = nullptr) {
-    const fs::path stdout_file = work_ / "stdout.txt";
-    const std::string command = "cd '" + work_.string() + "' && timeout 120 '" + PIPEGRASP_BINARY_DIR +
-                                "/pipegrasp' " + args + " >'" + stdout_file.string() + "' 2>'" +
-                                (work_ / "stderr.txt").string() + "'";
-    const int raw = std::system(command.c_str());
-    if (out) *out = read_file(stdout_file);
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const int status = pipegrasp::cli_test::run_pipegrasp(work_, args, 120);
+    if (out) *out = read_file(work_ / "stdout.txt");
+    return status;
   }
 
   nlohmann::json result(const std::string& out_dir) {

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,12 +25,7 @@ struct RunResult {
   std::string out, err;
 };
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using pipegrasp::cli_test::read_file;
 
 std::set<fs::path> tree(const fs::path& dir) {
   std::set<fs::path> files;
@@ -44,23 +41,15 @@ class Validate : public ::testing::Test {
              ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(work_);
     jobs_ = work_ / "jobs";
-    fs::create_directories(jobs_);
-    const fs::path source_jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-    for (const char* dir : {"robots", "cells"}) {
-      fs::copy(source_jobs / dir, jobs_ / dir, fs::copy_options::recursive);
-    }
-    base_ = read_file(source_jobs / "pipe1.yaml");
+    pipegrasp::cli_test::copy_robots_and_cells(jobs_);
+    base_ = read_file(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "pipe1.yaml");
   }
   void TearDown() override { fs::remove_all(work_); }
 
   RunResult run(const std::string& args) {
     const fs::path out = work_ / "stdout.txt", err = work_ / "stderr.txt";
-    const std::string command = "cd '" + work_.string() + "' && timeout 30 '" +
-                                PIPEGRASP_BINARY_DIR + "/pipegrasp' " + args + " >'" +
-                                out.string() + "' 2>'" + err.string() + "'";
-    const int raw = std::system(command.c_str());
     RunResult result;
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    result.status = pipegrasp::cli_test::run_pipegrasp(work_, args, 30);
     result.out = read_file(out);
     result.err = read_file(err);
     fs::remove(out);

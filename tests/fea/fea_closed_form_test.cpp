@@ -148,15 +148,7 @@ TEST(FeaClosedForm, DoublingEveryModulusHalvesEveryDisplacement) {
   c2.youngs_modulus_pa *= 2;
   c2.shear_modulus_pa *= 2;
   const FeaModel m1(test::pipe1());
-  const FeaModel m2(test::make_pipe(
-      {{"N1", {0, 0, 0}},
-       {"N2", {200, 0, 0}},
-       {"N3", {200, 200, 0}},
-       {"N4", {200, 200, 150}},
-       {"N5", {400, 200, 150}},
-       {"N6", {200, -200, 150}},
-       {"N7", {200, -200, 250}}},
-      {{"N1", "N2"}, {"N2", "N3"}, {"N3", "N4"}, {"N4", "N5"}, {"N4", "N6"}, {"N6", "N7"}}, {c2}));
+  const FeaModel m2(test::pipe1(c2));
   DeformationWorkspace w1, w2;
   const Eigen::Vector3d g(1.0, -2.0, -9.0);
   const auto u1 = w1.solve(m1, 3, 0.077).displacements(g);

@@ -8,6 +8,7 @@
 
 #include "fea/beam_model.hpp"
 #include "frame/pipe_frame.hpp"
+#include "support/paper_pipes.hpp"
 
 namespace pipegrasp::fea::test {
 
@@ -60,16 +61,8 @@ struct Tube {
 };
 
 /// The paper's Pipe1 (copper OD 12 / ID 10 unless told otherwise).
-inline frame::PipeFrame pipe1() {
-  return make_pipe(
-      {{"N1", {0, 0, 0}},
-       {"N2", {200, 0, 0}},
-       {"N3", {200, 200, 0}},
-       {"N4", {200, 200, 150}},
-       {"N5", {400, 200, 150}},
-       {"N6", {200, -200, 150}},
-       {"N7", {200, -200, 250}}},
-      {{"N1", "N2"}, {"N2", "N3"}, {"N3", "N4"}, {"N4", "N5"}, {"N4", "N6"}, {"N6", "N7"}});
+inline frame::PipeFrame pipe1(const frame::Material& material = copper()) {
+  return frame::PipeFrame::build(pipegrasp::test::paper_pipe1_spec(material));
 }
 
 inline double rel_err(double got, double want) { return std::abs(got - want) / std::abs(want); }

@@ -5,30 +5,13 @@
 #include <cmath>
 
 #include "core/pose.hpp"
+#include "support/paper_pipes.hpp"
 
 namespace pipegrasp::frame {
 namespace {
 
-Material copper() { return {"copper", 8960, 110e9, 40e9}; }
 
-// The paper's Pipe1, millimetres.
-PipeSpec pipe1() {
-  PipeSpec spec;
-  spec.materials = {copper()};
-  const double xyz[][3] = {{0, 0, 0},     {200, 0, 0},     {200, 200, 0},   {200, 200, 150},
-                           {400, 200, 150}, {200, -200, 150}, {200, -200, 250}};
-  for (int i = 0; i < 7; ++i) {
-    spec.nodes.push_back({"N" + std::to_string(i + 1),
-                          Eigen::Vector3d(xyz[i][0], xyz[i][1], xyz[i][2]) / 1000.0});
-  }
-  const char* ends[][2] = {{"N1", "N2"}, {"N2", "N3"}, {"N3", "N4"},
-                           {"N4", "N5"}, {"N4", "N6"}, {"N6", "N7"}};
-  for (int i = 0; i < 6; ++i) {
-    spec.sections.push_back({"S" + std::to_string(i + 1), ends[i][0], ends[i][1], 0.012, 0.010,
-                             "copper", {}});
-  }
-  return spec;
-}
+PipeSpec pipe1() { return test::paper_pipe1_spec(); }
 
 std::string build_error(const PipeSpec& spec) {
   try {

@@ -29,28 +29,13 @@
 
 #include "evaluate/evaluator.hpp"
 #include "frame/pipe_frame.hpp"
+#include "support/paper_pipes.hpp"
 #include "optimise/optimiser.hpp"
 #include "parse/order.hpp"
 
 namespace pipegrasp::optimise::test {
 
-inline frame::PipeSpec pipe1_spec() {
-  frame::PipeSpec spec;
-  spec.materials = {{"copper", 8960, 110e9, 40e9}};
-  const double xyz[][3] = {{0, 0, 0},       {200, 0, 0},      {200, 200, 0},   {200, 200, 150},
-                           {400, 200, 150}, {200, -200, 150}, {200, -200, 250}};
-  for (int i = 0; i < 7; ++i) {
-    spec.nodes.push_back({"N" + std::to_string(i + 1),
-                          Eigen::Vector3d(xyz[i][0], xyz[i][1], xyz[i][2]) / 1000.0});
-  }
-  const char* ends[][2] = {{"N1", "N2"}, {"N2", "N3"}, {"N3", "N4"},
-                           {"N4", "N5"}, {"N4", "N6"}, {"N6", "N7"}};
-  for (int i = 0; i < 6; ++i) {
-    spec.sections.push_back({"S" + std::to_string(i + 1), ends[i][0], ends[i][1], 0.012, 0.010,
-                             "copper", {}});
-  }
-  return spec;
-}
+inline frame::PipeSpec pipe1_spec() { return pipegrasp::test::paper_pipe1_spec(); }
 
 // Section indices of Pipe1.
 inline constexpr int S1 = 0, S2 = 1, S3 = 2, S4 = 3, S5 = 4, S6 = 5;
