@@ -70,6 +70,12 @@ struct EvaluationWorkspace::State {
   std::vector<kinematics::Joints> chosen;          // configuration per waypoint
   std::vector<std::uint8_t> good;                  // single IK: waypoint usable
   std::vector<std::uint8_t> reachable;
+  // What last_detail() shows.
+  std::vector<WaypointStatus> status;              // per waypoint
+  std::vector<std::uint8_t> cut;                   // per segment
+  bool cut_examined = false;
+  bool feasible = false;
+  bool approach_failed = false;
   LayeredPathWorkspace path_workspace;
   kinematics::Jacobian jacobian;
 
@@ -83,12 +89,31 @@ struct EvaluationWorkspace::State {
     path.resize(n);
     chosen.resize(n);
     good.resize(n);
+    status.resize(n);
+    cut.resize(n > 0 ? n - 1 : 0);
+  }
+  void reset_detail() {
+    std::fill(status.begin(), status.end(), WaypointStatus::ok);
+    std::fill(cut.begin(), cut.end(), 0);
+    cut_examined = false;
+    feasible = false;
+    approach_failed = false;
   }
 };
 
 EvaluationWorkspace::EvaluationWorkspace(const Problem& problem)
     : state_(std::make_unique<State>(problem)) {}
 EvaluationWorkspace::~EvaluationWorkspace() = default;
+
+EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept {
+  const auto& s = workspace.state();
+  EvaluationDetail detail;
+  if (s.feasible) detail.path = std::span<const kinematics::Joints>(s.chosen);
+  detail.waypoints = std::span<const WaypointStatus>(s.status);
+  if (s.cut_examined) detail.cut_segments = std::span<const std::uint8_t>(s.cut);
+  detail.approach_failed = s.approach_failed;
+  return detail;
+}
 EvaluationWorkspace::EvaluationWorkspace(EvaluationWorkspace&&) noexcept = default;
 
 namespace {
@@ -126,6 +151,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
   s.reachable.assign(s.vertices.size(), 0);
   for (int v = s.layer_begin[0]; v < s.layer_begin[1]; ++v) s.reachable[static_cast<std::size_t>(v)] = 1;
   int cuts = 0;
+  s.cut_examined = true;
   for (std::size_t i = 1; i < n; ++i) {
     bool any = false;
     collision::Contact first_contact;
@@ -149,6 +175,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
     }
     if (!any) {
       ++cuts;
+      s.cut[i - 1] = 1;
       if (report) {
         std::ostringstream text;
         text << "segment " << i - 1 << "->" << i << ": "
@@ -195,6 +222,7 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
   const fea::PositionDeformation& deformation = p.deformation_memo().get(grasp.section, grasp.len_m, s.fea);
   Evaluation result;
   result.score.constraint_cost = 0;
+  s.feasible = true;
   double o1 = 0, o3 = 0;
   for (std::size_t i = 1; i < chosen.size(); ++i) {
     o1 += squared_distance(chosen[i], chosen[i - 1]);
@@ -224,6 +252,7 @@ int approach_cost(State& s, const frame::GridGrasp& g, const std::vector<kinemat
   ApproachRetreat planned =
       plan_approach_retreat(*s.problem, s.collision, s.ik, g, chosen.front(), chosen.back());
   const int cost = checked && !planned.ok() ? 1 : 0;
+  s.approach_failed = cost > 0;
   if (report) {
     report->approach_planned = true;
     report->approach = std::move(planned);
@@ -245,6 +274,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
     WaypointReport* wp = report ? &report->waypoints[i] : nullptr;
     if (!q) {
       cost += 2;
+      s.status[i] = WaypointStatus::unreachable;
       if (wp) wp->status = WaypointStatus::unreachable;
       continue;
     }
@@ -254,6 +284,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
     collision::Contact contact;
     if (!s.collision.configuration_free(*q, waypoint_phase(i), &contact)) {
       cost += 1;
+      s.status[i] = WaypointStatus::colliding;
       if (wp) {
         wp->status = WaypointStatus::colliding;
         wp->contact = model.describe(contact);
@@ -263,12 +294,14 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
     if (wp) wp->free_solutions = 1;
     good[i] = 1;
   }
+  s.cut_examined = true;
   for (std::size_t i = 1; i < n; ++i) {
     if (!good[i - 1] || !good[i]) continue;
     collision::Contact contact;
     if (report) ++report->edges_checked;
     if (!s.collision.segment_free(chosen[i - 1], chosen[i], segment_phase(i), &contact)) {
       cost += 1;
+      s.cut[i - 1] = 1;
       if (report) {
         report->cut_segments.push_back("segment " + std::to_string(i - 1) + "->" +
                                        std::to_string(i) + ": " + model.describe(contact));
@@ -298,7 +331,10 @@ int solve_all_ik(State& s) {
     s.candidate_begin[i] = static_cast<int>(s.candidates.size());
     kinematics::solve_ik(s.problem->robot(), s.tcp[i], s.ik);
     s.candidates.insert(s.candidates.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
-    if (s.ik.count == 0) cost += 2;
+    if (s.ik.count == 0) {
+      cost += 2;
+      s.status[i] = WaypointStatus::unreachable;
+    }
   }
   s.candidate_begin[n] = static_cast<int>(s.candidates.size());
   return cost;
@@ -359,6 +395,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     *report = GraspReport{};
     report->waypoints.resize(n);
   }
+  s.reset_detail();
   fill_poses(s, g, report);
   if (options.single_ik) return evaluate_single_ik(s, g, report);
 
@@ -390,7 +427,10 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
         if (cost > 0 && !report) break;
       }
     }
-    if (free == 0) cost += 1;
+    if (free == 0) {
+      cost += 1;
+      s.status[i] = WaypointStatus::colliding;
+    }
     if (report) {
       report->waypoints[i].free_solutions = free;
       if (free == 0) {

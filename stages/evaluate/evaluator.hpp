@@ -43,6 +43,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,7 @@ class EvaluationWorkspace {
 
   struct State;
   State& state() noexcept { return *state_; }
+  const State& state() const noexcept { return *state_; }
 
  private:
   std::unique_ptr<State> state_;
@@ -156,6 +158,22 @@ struct Evaluation {
   GraspScore score;
   bool bounded = false;  ///< see EvaluationOptions::cutoff
 };
+
+/// What the last evaluate() call with a workspace found besides the score, for callers that keep
+/// more than scores (the memo cache). A view into the workspace, valid until it evaluates again.
+/// Filled by every complete evaluation (not by one that returned `bounded`).
+struct EvaluationDetail {
+  /// The chosen configuration per waypoint; empty unless the grasp is feasible.
+  std::span<const kinematics::Joints> path;
+  /// Per waypoint: unreachable (no IK solution), colliding (every solution collides) or ok.
+  std::span<const WaypointStatus> waypoints;
+  /// Per segment: entry i − 1 is 1 when the segment from waypoint i − 1 to i is cut (every
+  /// remaining path crosses it in collision). Empty when no segment was examined for cuts.
+  std::span<const std::uint8_t> cut_segments;
+  /// The order checks approaches and the chosen path's approach or retreat failed.
+  bool approach_failed = false;
+};
+EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept;
 
 /// A lower bound on the total cost of grasp `g` that needs no collision check: the cheapest
 /// path through the IK layers of all solutions (collision-free or not, edges unchecked) plus

@@ -16,10 +16,16 @@ ParallelEvaluator::ParallelEvaluator(const Problem& problem, int threads, Evalua
 ParallelEvaluator::~ParallelEvaluator() = default;
 
 void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores) {
+  evaluate(grasps, scores, DetailSink{});
+}
+
+void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores,
+                                 const DetailSink& sink) {
   std::atomic<std::size_t> next{0};
   auto worker = [&](EvaluationWorkspace& workspace) {
     for (std::size_t i; (i = next.fetch_add(1)) < grasps.size();) {
       scores[i] = pipegrasp::evaluate::evaluate(problem_, workspace, grasps[i], options_).score;
+      if (sink) sink(i, last_detail(workspace));
     }
   };
   const std::size_t helpers = std::min(workspaces_.size(), std::max<std::size_t>(grasps.size(), 1)) - 1;

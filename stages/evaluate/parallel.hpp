@@ -3,6 +3,7 @@
 // between batches. Scores land at the index of their grasp, so the outcome does not depend on
 // the number of threads or on which thread evaluated which grasp.
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -18,6 +19,12 @@ class ParallelEvaluator {
 
   /// scores[i] = evaluate(grasps[i]).score for every i.
   void evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores);
+  /// Called on the evaluating thread right after grasps[i] was evaluated, with i and the
+  /// evaluation's detail (see last_detail); calls for different i may run concurrently.
+  using DetailSink = std::function<void(std::size_t i, const EvaluationDetail& detail)>;
+  /// As above, and hands every evaluation's detail to `sink`.
+  void evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores,
+                const DetailSink& sink);
   int threads() const noexcept { return static_cast<int>(workspaces_.size()); }
 
  private:

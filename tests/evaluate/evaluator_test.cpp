@@ -115,6 +115,46 @@ TEST(Evaluator, ConstraintCostsCountEveryWaypoint) {
   }
 }
 
+TEST(Evaluator, DetailAgreesWithTheReport) {
+  // Waypoint 1 out of reach for some grasps and a wall block at waypoint 2 for others, so the
+  // grid holds feasible, unreachable and colliding grasps.
+  const Scenario scenario(
+      "  - {name: block, box: {size_mm: [600, 600, 40]}, pose: {position_mm: [2000, -680, 400], rpy_deg: [0, 0, 0]}}\n",
+      kTwoWaypoints);
+  const Problem& problem = scenario.problem();
+  EvaluationWorkspace workspace(problem);
+  int feasible = 0, infeasible = 0;
+  for (bool single_ik : {false, true}) {
+    EvaluationOptions options;
+    options.single_ik = single_ik;
+    for (std::uint64_t index = 0; index < problem.grid().size(); ++index) {
+      const frame::GridGrasp g = problem.grid().at(index);
+      GraspReport report;
+      evaluate(problem, workspace, g, options, &report);
+      const Evaluation e = evaluate(problem, workspace, g, options);
+      const EvaluationDetail detail = last_detail(workspace);
+      ASSERT_EQ(detail.waypoints.size(), report.waypoints.size());
+      for (std::size_t i = 0; i < report.waypoints.size(); ++i) {
+        EXPECT_EQ(detail.waypoints[i], report.waypoints[i].status) << index << " waypoint " << i;
+      }
+      if (e.score.feasible()) {
+        ++feasible;
+        ASSERT_EQ(detail.path.size(), report.waypoints.size());
+        for (std::size_t i = 0; i < detail.path.size(); ++i) EXPECT_EQ(detail.path[i], report.waypoints[i].joints);
+        EXPECT_FALSE(detail.approach_failed);
+      } else {
+        ++infeasible;
+        EXPECT_TRUE(detail.path.empty());
+        int cuts = 0;
+        for (auto cut : detail.cut_segments) cuts += cut;
+        EXPECT_EQ(static_cast<std::size_t>(cuts), report.cut_segments.size()) << index;
+      }
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
+}
+
 TEST(Evaluator, DeterministicAcrossThreadsAndWorkspaces) {
   const Scenario scenario("", kTwoWaypoints);
   const Problem& problem = scenario.problem();
