@@ -1,11 +1,14 @@
 #include "collision/collision_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/utility.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -35,7 +38,36 @@ struct CollisionModel::Impl {
   std::vector<std::uint8_t> obstacle_allowed;  ///< bodies × obstacles
   std::vector<std::uint8_t> fixture;           ///< per obstacle
   std::vector<std::pair<int, int>> body_pairs;  ///< checked moving–moving pairs
+  /// Body–obstacle pairs the cell does not allow, bodies × obstacles in check order.
+  std::vector<std::pair<int, int>> obstacle_pairs;
+  /// lever_m[b][j]: a bound on the distance of any point of body b's inflated twin from the
+  /// axis of joint j, over all configurations (0 for joints after the body's own). Pipe
+  /// bodies get theirs per grasp (CollisionWorkspace::attach_pipe).
+  std::vector<std::array<double, kinematics::kDof>> lever_m;
+  /// Each joint's axis (a point on it and its direction) at the zero configuration, world.
+  std::array<Eigen::Vector3d, kinematics::kDof> axis_point{}, axis_direction{};
+  Eigen::Isometry3d flange_T_world_at_zero = Eigen::Isometry3d::Identity();
+
+  /// lever_m of a sphere (centre at the zero configuration, world; radius) carried by joint
+  /// `joint`; see the constructor.
+  std::array<double, kinematics::kDof> levers(int joint, const Eigen::Vector3d& centre, double radius) const {
+    auto from_axis = [&](int j, const Eigen::Vector3d& p) {
+      const Eigen::Vector3d r = p - axis_point[static_cast<std::size_t>(j)];
+      return (r - r.dot(axis_direction[static_cast<std::size_t>(j)]) * axis_direction[static_cast<std::size_t>(j)]).norm();
+    };
+    std::array<double, kinematics::kDof> lever{};
+    const auto own = static_cast<std::size_t>(joint);
+    lever[own] = from_axis(joint, centre) + radius;
+    double along_chain = (centre - axis_point[own]).norm() + radius;  // |p − o_{j+1}| bound
+    for (int j = joint - 1; j >= 0; --j) {
+      const auto uj = static_cast<std::size_t>(j);
+      lever[uj] = from_axis(j, axis_point[uj + 1]) + along_chain;
+      along_chain += (axis_point[uj + 1] - axis_point[uj]).norm();
+    }
+    return lever;
+  }
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle_objects;
+  std::vector<fcl::AABBd> obstacle_boxes;  ///< tight world AABB per obstacle
   // A cell of a few dozen obstacles is scanned flat: FCL's tree costs more than it saves there
   // (measured: 20.4 µs against 12.9 µs per configuration in the FIAB cell). Larger cells, such
   // as meshes split into many obstacles, go through the tree.
@@ -56,6 +88,47 @@ namespace {
 void* index_tag(int index) { return reinterpret_cast<void*>(static_cast<std::intptr_t>(index)); }
 int tag_index(const fcl::CollisionObjectd* object) {
   return static_cast<int>(reinterpret_cast<std::intptr_t>(object->getUserData()));
+}
+
+// FCL's CollisionObject::computeAABB() bounds a rotated shape by the cube around its bounding
+// sphere: a 5.9 m cable duct then spans the whole container and every pair near anything goes
+// to the narrow phase (measured: 38 narrow-phase calls per configuration in the FIAB cell).
+// These are the shape-specific boxes FCL's computeBV gives, and for meshes the box of the
+// transformed vertices.
+fcl::AABBd tight_aabb(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose) {
+  fcl::AABBd box;
+  const fcl::Transform3d tf(pose.matrix());
+  switch (geometry.getNodeType()) {
+    case fcl::GEOM_BOX: fcl::computeBV(static_cast<const fcl::Boxd&>(geometry), tf, box); return box;
+    case fcl::GEOM_CAPSULE: fcl::computeBV(static_cast<const fcl::Capsuled&>(geometry), tf, box); return box;
+    case fcl::GEOM_CYLINDER: fcl::computeBV(static_cast<const fcl::Cylinderd&>(geometry), tf, box); return box;
+    case fcl::GEOM_SPHERE: fcl::computeBV(static_cast<const fcl::Sphered&>(geometry), tf, box); return box;
+    default: break;
+  }
+  if (geometry.getObjectType() == fcl::OT_BVH) {
+    const auto& mesh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(geometry);
+    if (mesh.num_vertices > 0) {
+      box = fcl::AABBd(tf * mesh.vertices[0]);
+      for (int v = 1; v < mesh.num_vertices; ++v) box += tf * mesh.vertices[v];
+      return box;
+    }
+  }
+  // Any other geometry: the cube around its bounding sphere, as FCL does.
+  const Eigen::Vector3d center = tf * geometry.aabb_center;
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(geometry.aabb_radius);
+  return fcl::AABBd(center - half, center + half);
+}
+
+// Box tests inline: these run hundreds of times per configuration, and FCL's are out of line.
+bool boxes_overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
+  return a.min_.x() <= b.max_.x() && b.min_.x() <= a.max_.x() && a.min_.y() <= b.max_.y() &&
+         b.min_.y() <= a.max_.y() && a.min_.z() <= b.max_.z() && b.min_.z() <= a.max_.z();
+}
+// Distance between two boxes (0 when they overlap): a lower bound on their contents' distance.
+double box_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
+  const Eigen::Vector3d separation =
+      (a.min_ - b.max_).cwiseMax(b.min_ - a.max_).cwiseMax(Eigen::Vector3d::Zero());
+  return separation.norm();
 }
 
 BodyShape shape_of(const kinematics::CollisionPrimitive& p, double d) {
@@ -173,11 +246,49 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
         obstacles[o].world_pose);
     object->setUserData(index_tag(static_cast<int>(o)));
     object->computeAABB();
+    impl->obstacle_boxes.push_back(tight_aabb(*obstacles[o].geometry, obstacles[o].world_pose));
     impl->environment.registerObject(object.get());
     impl->obstacle_objects.push_back(std::move(object));
   }
   impl->environment.setup();
   impl->use_tree = obstacles.size() >= Impl::kTreeFromObstacles;
+
+  for (std::size_t b = 0; b < impl->bodies.size(); ++b) {
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      if (!impl->obstacle_pair_allowed(static_cast<int>(b), static_cast<int>(o))) {
+        impl->obstacle_pairs.emplace_back(static_cast<int>(b), static_cast<int>(o));
+      }
+    }
+  }
+  // Lever arms, measured at the zero configuration. Joint j's axis is fixed in the links on
+  // both sides of it and passes through the origin o_j of its child link's frame. So the
+  // distance of o_{j+1} from axis j, of o_{m+1} from o_m, and of a point of a link from the
+  // origin and the axis of the joint that carries it rigidly are the same in every
+  // configuration; a point's distance from axis j is at most the sum of those along the chain.
+  {
+    std::vector<Eigen::Isometry3d> poses(links.size());
+    robot.link_poses(kinematics::Joints{}, poses);
+    kinematics::Jacobian jacobian;
+    robot.jacobian(kinematics::Joints{}, jacobian);
+    std::array<bool, kinematics::kDof> seen{};
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      const int j = links[l].joint;
+      if (j >= 0 && !seen[static_cast<std::size_t>(j)]) {
+        seen[static_cast<std::size_t>(j)] = true;
+        impl->axis_point[static_cast<std::size_t>(j)] = poses[l].translation();
+        impl->axis_direction[static_cast<std::size_t>(j)] = jacobian.block<3, 1>(3, j).normalized();
+      }
+    }
+    impl->flange_T_world_at_zero = poses.back().inverse();
+    impl->lever_m.assign(impl->bodies.size(), {});
+    for (std::size_t b = 0; b < impl->bodies.size(); ++b) {
+      const Body& body = impl->bodies[b];
+      if (body.kind == BodyKind::pipe || body.joint < 0) continue;
+      const BodyShape& shape = impl->shapes[b];
+      const Eigen::Vector3d centre = poses[static_cast<std::size_t>(body.link)] * shape.local * shape.inflated->aabb_center;
+      impl->lever_m[b] = impl->levers(body.joint, centre, shape.inflated->aabb_radius);
+    }
+  }
   impl_ = std::move(impl);
 }
 
@@ -210,11 +321,21 @@ struct CollisionWorkspace::State {
   const CollisionModel::Impl* model;
   std::vector<Eigen::Isometry3d> link_poses;
   std::vector<fcl::CollisionObjectd> exact, inflated;
+  std::vector<fcl::AABBd> inflated_boxes;  // tight world AABB of each inflated twin
+  // World pose of each body; handed to its FCL objects only when a narrow phase needs them.
+  std::vector<Eigen::Isometry3d> world;
+  std::vector<std::uint8_t> placed, synced;
+  Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d tcp_T_pipe = Eigen::Isometry3d::Identity();
   int grasped_section = -1;
   bool pipe_attached = false;
 
-  std::vector<int> bisection_order;  // reused by segment_free
+  // segment_free's scratch: the lever arms with the carried pipe's filled in, each pair's next
+  // state to evaluate, and each body's motion bound per unit of the segment parameter from
+  // joint j on.
+  std::vector<std::array<double, kinematics::kDof>> lever_m;
+  std::vector<std::vector<int>> due_at;
+  std::vector<std::array<double, kinematics::kDof + 1>> speed_from;
 
   // Scratch for the broadphase callback.
   int current_body = 0;
@@ -222,9 +343,14 @@ struct CollisionWorkspace::State {
   Contact found;
   bool collided = false;
 
-  explicit State(const CollisionModel::Impl& m) : model(&m), link_poses(m.robot.links().size()) {
+  explicit State(const CollisionModel::Impl& m)
+      : model(&m), link_poses(m.robot.links().size()), lever_m(m.lever_m), speed_from(m.bodies.size()) {
     exact.reserve(m.shapes.size());
     inflated.reserve(m.shapes.size());
+    inflated_boxes.resize(m.shapes.size());
+    world.resize(m.shapes.size(), Eigen::Isometry3d::Identity());
+    placed.resize(m.shapes.size(), 0);
+    synced.resize(m.shapes.size(), 0);
     for (std::size_t b = 0; b < m.shapes.size(); ++b) {
       exact.emplace_back(std::const_pointer_cast<fcl::CollisionGeometry<double>>(m.shapes[b].exact));
       inflated.emplace_back(std::const_pointer_cast<fcl::CollisionGeometry<double>>(m.shapes[b].inflated));
@@ -237,26 +363,47 @@ struct CollisionWorkspace::State {
     return model->bodies[b].kind != CollisionModel::BodyKind::pipe || pipe_attached;
   }
 
-  void place(const kinematics::Joints& q) {
+  // Link poses for q; each body's pose and box follow on demand (box(b)), since a segment's
+  // certified sweep needs only the bodies of the pairs that are due.
+  void place_links(const kinematics::Joints& q) {
     model->robot.link_poses(q, link_poses);
-    const Eigen::Isometry3d tcp = link_poses.back() * model->robot.flange_T_tcp();
-    const Eigen::Isometry3d pipe = tcp * tcp_T_pipe;
-    for (std::size_t b = 0; b < model->bodies.size(); ++b) {
-      if (!body_active(b)) continue;
+    pipe_pose = link_poses.back() * model->robot.flange_T_tcp() * tcp_T_pipe;
+    std::fill(placed.begin(), placed.end(), 0);
+  }
+
+  const fcl::AABBd& box(std::size_t b) {
+    if (!placed[b]) {
+      placed[b] = 1;
+      synced[b] = 0;
       const auto& body = model->bodies[b];
       const Eigen::Isometry3d& owner =
-          body.kind == CollisionModel::BodyKind::pipe ? pipe : link_poses[static_cast<std::size_t>(body.link)];
-      const Eigen::Isometry3d world = owner * model->shapes[b].local;
-      exact[b].setTransform(world);
-      inflated[b].setTransform(world);
-      inflated[b].computeAABB();
+          body.kind == CollisionModel::BodyKind::pipe ? pipe_pose : link_poses[static_cast<std::size_t>(body.link)];
+      world[b] = owner * model->shapes[b].local;
+      inflated_boxes[b] = tight_aabb(*model->shapes[b].inflated, world[b]);
     }
+    return inflated_boxes[b];
+  }
+
+  void place(const kinematics::Joints& q) {
+    place_links(q);
+    for (std::size_t b = 0; b < model->bodies.size(); ++b) {
+      if (body_active(b)) box(b);
+    }
+  }
+
+  void sync(std::size_t b) {
+    if (synced[b]) return;
+    synced[b] = 1;
+    exact[b].setTransform(world[b]);
+    inflated[b].setTransform(world[b]);
+    if (model->use_tree) inflated[b].computeAABB();
   }
 
   // Distance check of body b (inflated and exact objects) against `other` with margin.
   // Returns true when the pair is closer than the margin (contact filled in).
   bool too_close(std::size_t b, const fcl::CollisionObjectd& other, bool with_margin,
-                 Contact& contact) const {
+                 Contact& contact) {
+    sync(b);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     if (!with_margin) {
@@ -284,6 +431,63 @@ struct CollisionWorkspace::State {
     return distance_result.min_distance < model->settings.safety_distance_m;
   }
 
+  // Whether the pipe–fixture rule exempts the pair in `phase`, and whether it keeps the margin.
+  bool obstacle_pair_exempt(int body, int obstacle, bool& with_margin) const {
+    with_margin = true;
+    if (model->bodies[static_cast<std::size_t>(body)].kind != CollisionModel::BodyKind::pipe ||
+        !model->fixture[static_cast<std::size_t>(obstacle)]) {
+      return false;
+    }
+    if (phase == Phase::at_fixture) return true;
+    with_margin = phase == Phase::carrying;
+    return false;
+  }
+
+  // The narrow phase of a body–obstacle pair whose boxes overlap; records a failure.
+  bool obstacle_pair_fails(int body, int obstacle) {
+    bool with_margin = true;
+    if (obstacle_pair_exempt(body, obstacle, with_margin)) return false;
+    Contact contact{body, obstacle, true, 0};
+    if (!too_close(static_cast<std::size_t>(body), *model->obstacle_objects[static_cast<std::size_t>(obstacle)],
+                   with_margin, contact)) {
+      return false;
+    }
+    found = contact;
+    collided = true;
+    return true;
+  }
+
+  // The narrow phase of a checked body pair whose boxes overlap; records a failure.
+  bool body_pair_fails(int a, int b) {
+    // The twin of b only serves as a prefilter; the test is a's twin against b.
+    Contact c{a, b, false, 0};
+    sync(static_cast<std::size_t>(b));
+    if (!too_close(static_cast<std::size_t>(a), exact[static_cast<std::size_t>(b)], true, c)) return false;
+    found = c;
+    collided = true;
+    return true;
+  }
+
+  bool body_pair_exempt(int a, int b) const {
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    if (!body_active(ua) || !body_active(ub)) return true;
+    const auto& body_b = model->bodies[ub];
+    return body_b.kind == CollisionModel::BodyKind::pipe && model->bodies[ua].finger &&
+           body_b.section == grasped_section;
+  }
+
+  // For segment certificates: how far body b stays beyond `margin_m` from `other`, less a
+  // tolerance for the distance query's accuracy; 0 when that is not clearly positive. Where
+  // it is positive the pair passes the narrow phase, whichever way the margin is tested.
+  double clearance(std::size_t b, const fcl::CollisionObjectd& other, double margin_m) {
+    sync(b);
+    constexpr double kDistanceTolerance_m = 1e-5;
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    fcl::distance(&exact[b], &other, request, result);
+    return std::max(0.0, result.min_distance - margin_m - kDistanceTolerance_m);
+  }
+
   static bool environment_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
     auto* state = static_cast<State*>(data);
     // FCL passes the query object and the tree object in either order.
@@ -291,18 +495,8 @@ struct CollisionWorkspace::State {
         a == &state->inflated[static_cast<std::size_t>(state->current_body)] ? b : a;
     const int obstacle = tag_index(obstacle_object);
     const int body = state->current_body;
-    const bool is_pipe = state->model->bodies[static_cast<std::size_t>(body)].kind == CollisionModel::BodyKind::pipe;
     if (state->model->obstacle_pair_allowed(body, obstacle)) return false;
-    bool with_margin = true;
-    if (is_pipe && state->model->fixture[static_cast<std::size_t>(obstacle)]) {
-      if (state->phase == Phase::at_fixture) return false;
-      with_margin = state->phase == Phase::carrying;
-    }
-    Contact contact{body, obstacle, true, 0};
-    if (!state->too_close(static_cast<std::size_t>(body), *obstacle_object, with_margin, contact)) return false;
-    state->found = contact;
-    state->collided = true;
-    return true;  // stop the traversal
+    return state->obstacle_pair_fails(body, obstacle);  // true stops the traversal
   }
 
   bool check(Phase check_phase, Contact* contact) {
@@ -312,32 +506,22 @@ struct CollisionWorkspace::State {
       if (!body_active(b)) continue;
       current_body = static_cast<int>(b);
       if (model->use_tree) {
+        sync(b);
         model->environment.collide(&inflated[b], this, &State::environment_callback);
         continue;
       }
-      const auto& box = inflated[b].getAABB();
-      for (const auto& obstacle : model->obstacle_objects) {
-        if (!box.overlap(obstacle->getAABB())) continue;
-        if (environment_callback(&inflated[b], obstacle.get(), this)) break;
+      const auto& box = inflated_boxes[b];
+      for (std::size_t o = 0; o < model->obstacle_objects.size(); ++o) {
+        if (!boxes_overlap(box, model->obstacle_boxes[o])) continue;
+        if (model->obstacle_pair_allowed(static_cast<int>(b), static_cast<int>(o))) continue;
+        if (obstacle_pair_fails(static_cast<int>(b), static_cast<int>(o))) break;
       }
     }
     if (!collided) {
       for (const auto& [a, b] : model->body_pairs) {
-        const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-        if (!body_active(ua) || !body_active(ub)) continue;
-        const auto& body_b = model->bodies[ub];
-        if (body_b.kind == CollisionModel::BodyKind::pipe && model->bodies[ua].finger &&
-            body_b.section == grasped_section) {
-          continue;
-        }
-        if (!inflated[ua].getAABB().overlap(inflated[ub].getAABB())) continue;
-        // The twin of b only serves as a prefilter above; the test is a's twin against b.
-        Contact c{a, b, false, 0};
-        if (too_close(ua, exact[ub], true, c)) {
-          found = c;
-          collided = true;
-          break;
-        }
+        if (body_pair_exempt(a, b)) continue;
+        if (!boxes_overlap(inflated_boxes[static_cast<std::size_t>(a)], inflated_boxes[static_cast<std::size_t>(b)])) continue;
+        if (body_pair_fails(a, b)) break;
       }
     }
     if (collided && contact) *contact = found;
@@ -351,9 +535,20 @@ CollisionWorkspace::~CollisionWorkspace() = default;
 CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
 
 void CollisionWorkspace::attach_pipe(const Eigen::Isometry3d& tcp_T_pipe, int grasped_section) {
-  state_->tcp_T_pipe = tcp_T_pipe;
-  state_->grasped_section = grasped_section;
-  state_->pipe_attached = true;
+  State& s = *state_;
+  s.tcp_T_pipe = tcp_T_pipe;
+  s.grasped_section = grasped_section;
+  s.pipe_attached = true;
+  const CollisionModel::Impl& m = *s.model;
+  // The pipe's bodies at the zero configuration, for their lever arms.
+  const Eigen::Isometry3d world_T_pipe =
+      m.flange_T_world_at_zero.inverse() * m.robot.flange_T_tcp() * tcp_T_pipe;
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    if (m.bodies[b].kind != CollisionModel::BodyKind::pipe) continue;
+    const BodyShape& shape = m.shapes[b];
+    s.lever_m[b] = m.levers(m.bodies[b].joint, world_T_pipe * shape.local * shape.inflated->aabb_center,
+                            shape.inflated->aabb_radius);
+  }
 }
 
 void CollisionWorkspace::detach_pipe() {
@@ -369,33 +564,111 @@ bool CollisionWorkspace::configuration_free(const kinematics::Joints& q, Phase p
 
 bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1,
                                       Phase phase, Contact* contact, int* states_checked) {
+  State& s = *state_;
+  const CollisionModel::Impl& m = *s.model;
+  constexpr int kDof = kinematics::kDof;
+  kinematics::Joints step{};
   double largest = 0;
-  for (int j = 0; j < kinematics::kDof; ++j) {
-    largest = std::max(largest, std::fabs(q1[static_cast<std::size_t>(j)] - q0[static_cast<std::size_t>(j)]));
+  for (std::size_t j = 0; j < kDof; ++j) {
+    step[j] = q1[j] - q0[j];
+    largest = std::max(largest, std::fabs(step[j]));
   }
-  const int steps = std::max(1, static_cast<int>(std::ceil(largest / state_->model->settings.max_joint_step_rad - 1e-12)));
-  // Interior states coarse to fine (every 2^m-th state first, then the ones between): a
-  // collision between two free end states lies away from both ends more often than not, so a
-  // failing segment is usually found after a few states. Every state k/steps, 0 < k < steps,
-  // is checked exactly once.
-  auto& order = state_->bisection_order;
-  order.clear();
-  for (int stride = 1 << 30; stride >= 1; stride /= 2) {
-    if (stride >= steps) continue;
-    for (int k = stride; k < steps; k += 2 * stride) order.push_back(k);
+  const int steps = std::max(1, static_cast<int>(std::ceil(largest / m.settings.max_joint_step_rad - 1e-12)));
+  // Certified sweep. Along q(t) = q0 + t·(q1 − q0) a point of body b moves, relative to a
+  // body on the link of joint i (or to the world, i = −1), at most
+  //   speed_from[b][i + 1] = Σ_{j > i} |q1_j − q0_j| · lever_m[b][j]
+  // per unit of t (each joint turns the point about its axis, at most lever_m away). So a pair
+  // whose inflated boxes are g apart at state k stays apart, and passes, for every state
+  // within g·steps/speed of k. Each pair is evaluated only at the states where its last
+  // clearance runs out; the others pass without FK or narrow phase. Every interior state
+  // k/steps, 0 < k < steps, gets the same answer as configuration_free would give it, and the
+  // first failing state's first failing pair, in configuration_free's order, is reported.
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    auto& speed = s.speed_from[b];
+    speed[kDof] = 0;
+    for (int j = kDof - 1; j >= 0; --j) {
+      speed[static_cast<std::size_t>(j)] =
+          speed[static_cast<std::size_t>(j + 1)] + std::fabs(step[static_cast<std::size_t>(j)]) * s.lever_m[b][static_cast<std::size_t>(j)];
+    }
   }
-  int checked = 0;
+  // States a pair with clearance `gap_m` and relative speed `speed` certifies after this one.
+  auto certified_states = [steps](double gap_m, double speed) {
+    constexpr double kRoundoff_m = 1e-9;
+    if (speed <= 0) return steps;
+    const double states = std::ceil((gap_m - kRoundoff_m) * steps / speed) - 1;
+    return states <= 0 ? 0 : static_cast<int>(std::min<double>(states, steps));
+  };
+  s.phase = phase;
+  s.collided = false;
+  // bucket[k]: the pairs (obstacle pairs first, then body pairs) due at state k; a state
+  // with an empty bucket passes as a whole.
+  auto& bucket = s.due_at;
+  if (bucket.size() < static_cast<std::size_t>(steps) + 1) bucket.resize(static_cast<std::size_t>(steps) + 1);
+  for (auto& pairs : bucket) pairs.clear();
+  const std::size_t obstacle_pairs = m.obstacle_pairs.size();
+  const std::size_t pair_count = obstacle_pairs + m.body_pairs.size();
+  if (steps > 1) {
+    for (std::size_t p = 0; p < pair_count; ++p) bucket[1].push_back(static_cast<int>(p));
+  }
+  auto reschedule = [&](int p, int k, double gap_m, double speed) {
+    const int due = k + 1 + certified_states(gap_m, speed);
+    if (due < steps) bucket[static_cast<std::size_t>(due)].push_back(p);
+  };
+  int evaluated = 0;
   kinematics::Joints q;
-  for (int k : order) {
-    ++checked;
+  for (int k = 1; k < steps; ++k) {
+    auto& due = bucket[static_cast<std::size_t>(k)];
+    if (due.empty()) continue;
+    // Pairs in configuration_free's order, so that a failing state reports the same pair.
+    std::sort(due.begin(), due.end());
+    ++evaluated;
     const double t = static_cast<double>(k) / steps;
-    for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + (q1[j] - q0[j]) * t;
-    if (!configuration_free(q, phase, contact)) {
-      if (states_checked) *states_checked = checked;
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
+    s.place_links(q);
+    for (const int p : due) {
+      if (static_cast<std::size_t>(p) < obstacle_pairs) {
+        const auto [body, obstacle] = m.obstacle_pairs[static_cast<std::size_t>(p)];
+        bool with_margin = true;
+        if (!s.body_active(static_cast<std::size_t>(body)) || s.obstacle_pair_exempt(body, obstacle, with_margin)) {
+          continue;  // exempt for the whole segment
+        }
+        const fcl::AABBd& box = s.box(static_cast<std::size_t>(body));
+        const fcl::AABBd& other = m.obstacle_boxes[static_cast<std::size_t>(obstacle)];
+        double gap_m = 0;
+        if (boxes_overlap(box, other)) {
+          gap_m = s.clearance(static_cast<std::size_t>(body), *m.obstacle_objects[static_cast<std::size_t>(obstacle)],
+                              with_margin ? m.settings.safety_distance_m : 0.0);
+          if (gap_m <= 0 && s.obstacle_pair_fails(body, obstacle)) break;
+        } else {
+          gap_m = box_gap(box, other);
+        }
+        reschedule(p, k, gap_m, s.speed_from[static_cast<std::size_t>(body)][0]);
+        continue;
+      }
+      const auto [a, b] = m.body_pairs[static_cast<std::size_t>(p) - obstacle_pairs];
+      if (s.body_pair_exempt(a, b)) continue;
+      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+      double gap_m = 0;
+      if (boxes_overlap(s.box(ua), s.box(ub))) {
+        s.sync(ub);
+        gap_m = s.clearance(ua, s.exact[ub], m.settings.safety_distance_m);
+        if (gap_m <= 0 && s.body_pair_fails(a, b)) break;
+      } else {
+        gap_m = box_gap(s.inflated_boxes[ua], s.inflated_boxes[ub]);
+      }
+      // Relative to the body nearer the base only the joints between the two move.
+      const int joint_a = m.bodies[ua].joint, joint_b = m.bodies[ub].joint;
+      reschedule(p, k, gap_m,
+                 joint_a <= joint_b ? s.speed_from[ub][static_cast<std::size_t>(joint_a + 1)]
+                                    : s.speed_from[ua][static_cast<std::size_t>(joint_b + 1)]);
+    }
+    if (s.collided) {
+      if (contact) *contact = s.found;
+      if (states_checked) *states_checked = evaluated;
       return false;
     }
   }
-  if (states_checked) *states_checked = checked;
+  if (states_checked) *states_checked = evaluated;
   return true;
 }
 

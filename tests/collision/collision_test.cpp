@@ -1,5 +1,9 @@
 #include "collision_fixture.hpp"
 
+#include <random>
+
+#include "support/paper_pipes.hpp"
+
 namespace pipegrasp::collision::test {
 namespace {
 
@@ -188,7 +192,8 @@ TEST(BetweenWaypoints, AThinObstacleIsCaughtOnlyByTheSegmentCheck) {
   EXPECT_FALSE(workspace.segment_free(q0, q1, Phase::carrying, &contact, &states));
   EXPECT_NE(model.describe(contact).find("vs sheet"), std::string::npos) << model.describe(contact);
   // 0.5 rad at 1° per step: 29 steps, 28 interior states; the sheet is found before all of
-  // them are visited, and a free motion visits every one.
+  // them are evaluated, and a free motion through the open cell is certified by the
+  // clearances of far fewer.
   EXPECT_GE(states, 1);
   EXPECT_LT(states, 28);
   const Cell open_cell = Cell::load(dir.write("open.yaml", cell_with("")), dir.path());
@@ -196,7 +201,8 @@ TEST(BetweenWaypoints, AThinObstacleIsCaughtOnlyByTheSegmentCheck) {
   CollisionWorkspace open_workspace(open_model);
   open_workspace.detach_pipe();
   EXPECT_TRUE(open_workspace.segment_free(q0, q1, Phase::carrying, &contact, &states));
-  EXPECT_EQ(states, 28);
+  EXPECT_GE(states, 1);
+  EXPECT_LT(states, 14);
 }
 
 TEST(AllowedPairs, AreIgnoredAndNothingElse) {
@@ -272,6 +278,64 @@ TEST(LargeCells, GiveTheSameAnswersThroughTheBroadphaseTree) {
     EXPECT_EQ(workspace.configuration_free(kTestJoints, Phase::carrying, &contact), gap_mm > 10)
         << model.describe(contact);
   }
+}
+
+TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
+  // The certified sweep must give every segment the answer, and a failing one the contact,
+  // that configuration_free gives at its first failing interior state. Random motions of the
+  // robot carrying Pipe1 through the FIAB cell, at random grasps, near fixture and in flight.
+  const Cell cell = Cell::load(source_jobs() / "cells" / "fiab.yaml", source_jobs());
+  const kinematics::Robot robot = abb_robot(cell);
+  const frame::PipeFrame pipe = frame::PipeFrame::build(pipegrasp::test::paper_pipe1_spec());
+  const CollisionModel model(robot, cell, pipe, default_settings());
+  CollisionWorkspace sweep(model), reference(model);
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  kinematics::IkSolutions solutions;
+  int free_segments = 0, failing_segments = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    frame::Grasp grasp;
+    grasp.section = static_cast<int>(unit(random) * static_cast<double>(pipe.sections().size()));
+    grasp.len_m = unit(random) * pipe.sections()[static_cast<std::size_t>(grasp.section)].length_m;
+    grasp.phi_rad = (unit(random) * 2 - 1) * 3.14159265358979323846;
+    grasp.flipped = unit(random) < 0.5;
+    const Eigen::Isometry3d tcp_T_pipe = frame::grasp_pose(pipe, grasp).inverse();
+    sweep.attach_pipe(tcp_T_pipe, grasp.section);
+    reference.attach_pipe(tcp_T_pipe, grasp.section);
+    // Start from a TCP pose over the fixture table or in the open, pointing down.
+    const Eigen::Vector3d start(1.0 + 2.0 * unit(random), -0.8 + 1.6 * unit(random), 0.7 + 0.9 * unit(random));
+    kinematics::solve_ik(robot, tcp_down(start), solutions);
+    if (solutions.count == 0) continue;
+    const kinematics::Joints q0 = solutions.q[static_cast<std::size_t>(unit(random) * solutions.count)];
+    kinematics::Joints q1 = q0;
+    for (std::size_t j = 0; j < q1.size(); ++j) {
+      const auto& limit = robot.joints()[j].limit;
+      q1[j] = std::clamp(q0[j] + (unit(random) * 2 - 1) * 0.8, limit.lower, limit.upper);
+    }
+    const Phase phase = trial % 3 == 0 ? Phase::leaving_fixture : Phase::carrying;
+    double largest = 0;
+    for (std::size_t j = 0; j < q1.size(); ++j) largest = std::max(largest, std::fabs(q1[j] - q0[j]));
+    const int steps = std::max(1, static_cast<int>(std::ceil(largest / default_settings().max_joint_step_rad - 1e-12)));
+    bool expected = true;
+    Contact expected_contact;
+    for (int k = 1; k < steps && expected; ++k) {
+      kinematics::Joints q;
+      for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + (q1[j] - q0[j]) * (static_cast<double>(k) / steps);
+      expected = reference.configuration_free(q, phase, &expected_contact);
+    }
+    Contact contact;
+    int states = 0;
+    ASSERT_EQ(sweep.segment_free(q0, q1, phase, &contact, &states), expected) << "trial " << trial;
+    EXPECT_LE(states, std::max(0, steps - 1));
+    if (expected) {
+      ++free_segments;
+    } else {
+      ++failing_segments;
+      EXPECT_EQ(model.describe(contact), model.describe(expected_contact)) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(free_segments, 100);
+  EXPECT_GT(failing_segments, 100);
 }
 
 }  // namespace
