@@ -61,7 +61,8 @@ struct EvaluationWorkspace::State {
   std::vector<Eigen::Vector3d> direction;          // u_i (zero: no translation)
   std::vector<kinematics::Joints> candidates;      // IK solutions, all waypoints
   std::vector<int> candidate_begin;
-  std::vector<kinematics::Joints> vertices;        // collision-free solutions
+  std::vector<kinematics::Joints> vertices;        // IK solutions, all waypoints
+  std::vector<std::uint8_t> vertex_state;          // EdgeStatus of each vertex's own check
   std::vector<int> layer_begin;
   std::vector<double> alpha;                       // per vertex
   std::vector<std::uint8_t> edges;                 // per layer pair, k_{i−1} × k_i
@@ -143,13 +144,29 @@ bool edge_passes(State& s, std::size_t i, int u, int v, collision::Contact* cont
   return status == kPasses;
 }
 
-// Segments that every path must cross in collision: forward reachability through passing
-// edges; where it dies, the segment is cut and reachability restarts from the whole layer.
+bool vertex_free(State& s, std::size_t i, int v, collision::Contact* contact) {
+  std::uint8_t& state = s.vertex_state[static_cast<std::size_t>(v)];
+  if (state == kUnknown) {
+    state = s.collision.configuration_free(s.vertices[static_cast<std::size_t>(v)], waypoint_phase(i), contact)
+                ? kPasses
+                : kFails;
+  }
+  return state == kPasses;
+}
+
+// Segments that every path must cross in collision: forward reachability over the free
+// vertices (all checked by now) through passing edges; where it dies, the segment is cut and
+// reachability restarts from the layer's free vertices.
 int count_cut_segments(State& s, GraspReport* report, int& checked) {
   const std::size_t n = s.problem->waypoint_count();
   const auto& model = s.problem->collision_model();
+  auto restart = [&](std::size_t i) {
+    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
+      s.reachable[static_cast<std::size_t>(v)] = s.vertex_state[static_cast<std::size_t>(v)] == kPasses ? 1 : 0;
+    }
+  };
   s.reachable.assign(s.vertices.size(), 0);
-  for (int v = s.layer_begin[0]; v < s.layer_begin[1]; ++v) s.reachable[static_cast<std::size_t>(v)] = 1;
+  restart(0);
   int cuts = 0;
   s.cut_examined = true;
   for (std::size_t i = 1; i < n; ++i) {
@@ -159,6 +176,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
     const int width_prev = s.layer_begin[i] - s.layer_begin[i - 1];
     const int width = s.layer_begin[i + 1] - s.layer_begin[i];
     for (int v = 0; v < width; ++v) {
+      if (s.vertex_state[static_cast<std::size_t>(s.layer_begin[i] + v)] != kPasses) continue;
       for (int u = 0; u < width_prev; ++u) {
         if (!s.reachable[static_cast<std::size_t>(s.layer_begin[i - 1] + u)]) continue;
         collision::Contact contact;
@@ -182,7 +200,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
              << (have_contact ? model.describe(first_contact) : std::string("every motion collides"));
         report->cut_segments.push_back(text.str());
       }
-      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) s.reachable[static_cast<std::size_t>(v)] = 1;
+      restart(i);
     }
   }
   return cuts;
@@ -409,38 +427,39 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     }
   }
 
-  // Collision: all free solutions while the grasp may still be feasible; afterwards only
-  // whether one exists (unless a report wants them all).
-  s.vertices.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    s.layer_begin[i] = static_cast<int>(s.vertices.size());
-    const int begin = s.candidate_begin[i], end = s.candidate_begin[i + 1];
-    if (begin == end) continue;
-    int free = 0;
-    collision::Contact first_contact;
-    for (int c = begin; c < end; ++c) {
-      collision::Contact contact;
-      if (s.collision.configuration_free(s.candidates[static_cast<std::size_t>(c)], waypoint_phase(i),
-                                         free == 0 ? &first_contact : &contact)) {
-        ++free;
-        s.vertices.push_back(s.candidates[static_cast<std::size_t>(c)]);
-        if (cost > 0 && !report) break;
+  // The IK graph holds every solution; a vertex's collision check waits until a candidate
+  // path runs through it (kUnknown until then). Eagerly, all at once, only when an
+  // unreachable waypoint has already made the grasp infeasible (Cost(C) then needs just
+  // whether each other waypoint has a free solution) or when a report wants every count.
+  s.vertices.assign(s.candidates.begin(), s.candidates.end());
+  for (std::size_t i = 0; i <= n; ++i) s.layer_begin[i] = s.candidate_begin[i];
+  s.vertex_state.assign(s.vertices.size(), kUnknown);
+  if (cost > 0 || report) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const int begin = s.layer_begin[i], end = s.layer_begin[i + 1];
+      if (begin == end) continue;
+      int free = 0;
+      collision::Contact first_contact;
+      for (int v = begin; v < end; ++v) {
+        if (vertex_free(s, i, v, free == 0 ? &first_contact : nullptr)) {
+          ++free;
+          if (!report) break;
+        }
       }
-    }
-    if (free == 0) {
-      cost += 1;
-      s.status[i] = WaypointStatus::colliding;
-    }
-    if (report) {
-      report->waypoints[i].free_solutions = free;
       if (free == 0) {
-        report->waypoints[i].status = WaypointStatus::colliding;
-        report->waypoints[i].contact = model.describe(first_contact);
+        cost += 1;
+        s.status[i] = WaypointStatus::colliding;
+      }
+      if (report) {
+        report->waypoints[i].free_solutions = free;
+        if (free == 0) {
+          report->waypoints[i].status = WaypointStatus::colliding;
+          report->waypoints[i].contact = model.describe(first_contact);
+        }
       }
     }
+    if (cost > 0) return infeasible(cost, report);
   }
-  s.layer_begin[n] = static_cast<int>(s.vertices.size());
-  if (cost > 0) return infeasible(cost, report);
 
   const auto& w = problem.weights();
   compute_alpha(s);
@@ -457,30 +476,52 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   const PathCosts costs{s, w};
   auto vertex_cost = [&](int i, int v) { return costs.vertex(i, v); };
   auto edge_cost = [&](int i, int u, int v) { return costs.edge(i, u, v); };
-  auto usable = [&](int i, int u, int v) { return edge(s, static_cast<std::size_t>(i), u, v) != kFails; };
+  auto usable = [&](int i, int u, int v) {
+    const auto ui = static_cast<std::size_t>(i);
+    return s.vertex_state[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)] != kFails &&
+           s.vertex_state[static_cast<std::size_t>(s.layer_begin[ui] + v)] != kFails &&
+           edge(s, ui, u, v) != kFails;
+  };
 
+  // Search, check the path's vertices, then its edges; drop what fails and search again. Every
+  // search's cost is a lower bound on the total (removing vertices and edges never makes the
+  // cheapest path cheaper), so the cutoff may end the evaluation after any of them.
+  const double o2_cost = [&] {
+    if (!(options.cutoff < GraspScore::kInfinityCost)) return 0.0;
+    const frame::Grasp grasp = problem.grid().grasp(g);
+    return w[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
+  }();
   int checked = 0;
-  bool first_search = true;
   double path_cost = kInfinity;
   while (true) {
     path_cost = shortest_layered_path(layers, vertex_cost, edge_cost, usable, s.path_workspace, s.path);
     if (path_cost == kInfinity) break;
-    if (first_search && options.cutoff < GraspScore::kInfinityCost) {
-      const frame::Grasp grasp = problem.grid().grasp(g);
-      const double bound = path_cost + w[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
-      if (!(bound < options.cutoff)) {
-        Evaluation result;
-        result.bounded = true;
-        result.score.total = bound;
-        return result;
-      }
+    if (options.cutoff < GraspScore::kInfinityCost && !(path_cost + o2_cost < options.cutoff)) {
+      Evaluation result;
+      result.bounded = true;
+      result.score.total = path_cost + o2_cost;
+      return result;
     }
-    first_search = false;
     bool all_pass = true;
+    for (std::size_t i = 0; i < n && all_pass; ++i) {
+      all_pass = vertex_free(s, i, s.layer_begin[i] + s.path[i], nullptr);
+    }
     for (std::size_t i = 1; i < n && all_pass; ++i) {
       all_pass = edge_passes(s, i, s.path[i - 1], s.path[i], nullptr, checked);
     }
     if (all_pass) break;
+  }
+  if (path_cost == kInfinity && !report) {
+    // No path is left: settle every vertex, then Cost(C) as for an eager check.
+    for (std::size_t i = 0; i < n; ++i) {
+      bool any = false;
+      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) any = vertex_free(s, i, v, nullptr) || any;
+      if (!any) {
+        cost += 1;
+        s.status[i] = WaypointStatus::colliding;
+      }
+    }
+    if (cost > 0) return infeasible(cost, report);
   }
   if (report) report->edges_checked = checked;
   if (path_cost == kInfinity) {

@@ -1,0 +1,92 @@
+// Grasp evaluation of the paper's pipes in the FIAB cell (jobs/pipeN.yaml): one full
+// evaluation (IK of every waypoint, collision checks, the IK-graph path, approach and retreat,
+// O2) of a feasible grasp, of an infeasible one, and the lower bound the exhaustive search
+// orders by. The grasps are those of a coarse grid (10 mm, 10°) over the whole pipe, sorted
+// into feasible and infeasible once at start-up; each iteration evaluates the next one in turn,
+// so the time is a mean over the pipe. Evaluations are cold except for the O2 memo, which the
+// start-up scan fills (it is memoised per position in every real run too).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "evaluate/evaluator.hpp"
+
+namespace {
+
+using namespace pipegrasp;
+const std::filesystem::path kJobs = std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs";
+
+struct Setup {
+  parse::Order order;
+  std::unique_ptr<collision::Cell> cell;
+  std::unique_ptr<kinematics::Robot> robot;
+  std::unique_ptr<evaluate::Problem> problem;
+  std::unique_ptr<evaluate::EvaluationWorkspace> workspace;
+  std::vector<frame::GridGrasp> feasible, infeasible;
+
+  explicit Setup(const std::string& pipe) : order(parse::load_order(kJobs / (pipe + ".yaml"))) {
+    cell = std::make_unique<collision::Cell>(collision::Cell::load(order.cell_file, order.allowed_root));
+    kinematics::RobotLoadOptions options;
+    options.allowed_root = order.allowed_root;
+    options.world_T_mount = cell->robot_mount();
+    robot = std::make_unique<kinematics::Robot>(kinematics::Robot::load(order.robot_file, options));
+    problem = std::make_unique<evaluate::Problem>(order, *robot, *cell);
+    workspace = std::make_unique<evaluate::EvaluationWorkspace>(*problem);
+    const frame::GraspGrid& grid = problem->grid();
+    const auto len_stride = static_cast<std::uint64_t>(10.0 / order.grid.len_step_mm);
+    const auto phi_stride = static_cast<std::uint64_t>(10.0 / order.grid.phi_step_deg);
+    for (std::uint64_t i = 0; i < grid.size(); ++i) {
+      const frame::GridGrasp g = grid.at(i);
+      if (static_cast<std::uint64_t>(g.len_index) % len_stride != 0 ||
+          static_cast<std::uint64_t>(g.phi_index) % phi_stride != 0) {
+        continue;
+      }
+      const bool ok = evaluate::evaluate(*problem, *workspace, g).score.feasible();
+      (ok ? feasible : infeasible).push_back(g);
+    }
+  }
+};
+
+Setup& setup(const std::string& pipe) {
+  static std::map<std::string, std::unique_ptr<Setup>> setups;
+  auto& entry = setups[pipe];
+  if (!entry) entry = std::make_unique<Setup>(pipe);
+  return *entry;
+}
+
+void run(benchmark::State& state, const std::string& pipe, bool feasible) {
+  Setup& s = setup(pipe);
+  const auto& grasps = feasible ? s.feasible : s.infeasible;
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(evaluate::evaluate(*s.problem, *s.workspace, grasps[next]));
+    next = (next + 1) % grasps.size();
+  }
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+  state.counters["waypoints"] = static_cast<double>(s.problem->waypoint_count());
+}
+
+void BM_EvaluateFeasible(benchmark::State& state, const std::string& pipe) { run(state, pipe, true); }
+void BM_EvaluateInfeasible(benchmark::State& state, const std::string& pipe) { run(state, pipe, false); }
+
+void BM_LowerBound(benchmark::State& state, const std::string& pipe) {
+  Setup& s = setup(pipe);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(evaluate::lower_bound(*s.problem, *s.workspace, s.feasible[next]));
+    next = (next + 1) % s.feasible.size();
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe1, std::string("pipe1"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe2, std::string("pipe2"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe3, std::string("pipe3"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EvaluateInfeasible, pipe1, std::string("pipe1"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EvaluateInfeasible, pipe2, std::string("pipe2"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EvaluateInfeasible, pipe3, std::string("pipe3"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LowerBound, pipe1, std::string("pipe1"))->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
