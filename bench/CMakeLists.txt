@@ -11,7 +11,11 @@ foreach(stage frame kinematics collision fea evaluate)
 endforeach()
 
 # The memo store is not a stage but gets the same kind of benchmark.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cache_bench.cpp AND TARGET pipegrasp_cache)
-  add_executable(cache_bench cache_bench.cpp)
-  target_link_libraries(cache_bench PRIVATE pipegrasp_cache benchmark::benchmark pipegrasp_warnings)
+# It also measures the record encodings of pipeline/cache_keys.cpp, compiled in.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cache_bench.cpp AND TARGET pipegrasp_cache AND TARGET pipegrasp_evaluate)
+  add_executable(cache_bench cache_bench.cpp ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp)
+  target_include_directories(cache_bench PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+  target_link_libraries(cache_bench PRIVATE pipegrasp_cache pipegrasp_parse pipegrasp_kinematics
+                        pipegrasp_collision pipegrasp_fea pipegrasp_evaluate benchmark::benchmark
+                        pipegrasp_warnings)
 endif()

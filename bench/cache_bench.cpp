@@ -1,5 +1,7 @@
 // Micro-benchmarks of the memo store: write throughput in batches of 1000 records of ~200 bytes,
-// get() latency for hits and misses, and the file size of 100,000 evaluation records.
+// get() latency for hits and misses, and the file size of 100,000 evaluation records; and of
+// the record formats (pipeline/cache_keys.hpp): encoding and decoding a grasp evaluation, and
+// writing and storing 100,000 of them in the mix a run produces (5 % feasible).
 //   build-cache/bench/cache_bench [--benchmark_filter=...]
 // Files go to $TMPDIR (default /tmp); the numbers depend on that disk.
 
@@ -13,6 +15,7 @@
 
 #include "cache/content_hash.hpp"
 #include "cache/memo_store.hpp"
+#include "cache_keys.hpp"
 
 namespace {
 
@@ -168,6 +171,137 @@ void BM_OpenWithQuickCheck(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OpenWithQuickCheck)->Unit(benchmark::kMillisecond);
+
+// --- record formats ---------------------------------------------------------------------
+
+namespace ev = pipegrasp::evaluate;
+namespace cli = pipegrasp::cli;
+
+constexpr std::size_t kWaypoints = 11;  // the paper's trajectories
+
+// An evaluation as last_detail() shows it: feasible (path, objectives) or infeasible (two
+// waypoints failed, as is typical of a grid's infeasible grasps).
+struct SampleEvaluation {
+  ev::GraspScore score;
+  std::vector<pipegrasp::kinematics::Joints> path;
+  std::vector<ev::WaypointStatus> waypoints = std::vector<ev::WaypointStatus>(kWaypoints, ev::WaypointStatus::ok);
+  ev::EvaluationDetail detail() const {
+    ev::EvaluationDetail d;
+    d.path = path;
+    d.waypoints = waypoints;
+    return d;
+  }
+};
+
+SampleEvaluation sample(std::int64_t index, bool feasible) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(index));
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  SampleEvaluation e;
+  if (feasible) {
+    e.score.constraint_cost = 0;
+    e.score.total = angle(rng) + 5;
+    e.score.joint_motion = angle(rng) + 3;
+    e.score.deformation_mm = angle(rng) + 4;
+    e.score.manipulability = angle(rng) + 17;
+    for (std::size_t i = 0; i < kWaypoints; ++i) {
+      pipegrasp::kinematics::Joints q;
+      for (double& v : q) v = angle(rng);
+      e.path.push_back(q);
+    }
+  } else {
+    e.score.constraint_cost = 3;
+    e.waypoints[rng() % kWaypoints] = ev::WaypointStatus::unreachable;
+    e.waypoints[rng() % kWaypoints] = ev::WaypointStatus::colliding;
+  }
+  return e;
+}
+
+bool feasible_at(std::int64_t index) { return index % 20 == 0; }  // 5 %
+
+void BM_EncodeEvaluation(benchmark::State& state) {
+  const SampleEvaluation e = sample(1, state.range(0) != 0);
+  std::string out;
+  for (auto _ : state) {
+    cli::begin_evaluation_record(e.detail(), out);
+    cli::finish_evaluation_record(e.score, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["bytes"] = static_cast<double>(out.size());
+}
+BENCHMARK(BM_EncodeEvaluation)->ArgName("feasible")->Arg(0)->Arg(1);
+
+void BM_DecodeEvaluationScore(benchmark::State& state) {
+  const SampleEvaluation e = sample(1, state.range(0) != 0);
+  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
+  for (auto _ : state) {
+    auto score = cli::decode_evaluation_score(bytes, kWaypoints);
+    benchmark::DoNotOptimize(score);
+  }
+}
+BENCHMARK(BM_DecodeEvaluationScore)->ArgName("feasible")->Arg(0)->Arg(1);
+
+void BM_DecodeEvaluation(benchmark::State& state) {
+  const SampleEvaluation e = sample(1, state.range(0) != 0);
+  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
+  for (auto _ : state) {
+    auto record = cli::decode_evaluation(bytes);
+    benchmark::DoNotOptimize(record);
+  }
+}
+BENCHMARK(BM_DecodeEvaluation)->ArgName("feasible")->Arg(0)->Arg(1);
+
+// One iteration = 1000 new evaluation records (5 % feasible) encoded, put and flushed in one
+// transaction: what CachedEvaluator adds to a batch of 1000 misses.
+void BM_StoreEvaluations1000(benchmark::State& state) {
+  const fs::path file = bench_dir() / "evaluations.sqlite";
+  fs::remove(file);
+  pc::MemoStore store = pc::MemoStore::open(file);
+  const std::string ctx = context(7);
+  const SampleEvaluation feasible = sample(1, true), infeasible = sample(2, false);
+  std::string record;
+  std::int64_t next = 0;
+  for (auto _ : state) {
+    for (std::int64_t i = 0; i < kBatch; ++i, ++next) {
+      const SampleEvaluation& e = feasible_at(next) ? feasible : infeasible;
+      cli::begin_evaluation_record(e.detail(), record);
+      cli::finish_evaluation_record(e.score, record);
+      store.put(pc::RecordKind::grasp_evaluation, ctx, next, record);
+    }
+    store.flush();
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+}
+BENCHMARK(BM_StoreEvaluations1000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// 100,000 evaluation records in the run's mix, flushed every 1000, plus the O2 of the 1256
+// positions of Pipe1's 1 mm grid: the file size after the last connection closed.
+void BM_EvaluationFileSizePer100k(benchmark::State& state) {
+  const fs::path file = bench_dir() / "evaluations-size.sqlite";
+  std::uint64_t value_bytes = 0;
+  for (auto _ : state) {
+    fs::remove(file);
+    value_bytes = 0;
+    pc::MemoStore store = pc::MemoStore::open(file);
+    const std::string ctx = context(8), deformation_ctx = context(9);
+    for (std::int64_t i = 0; i < 100'000; ++i) {
+      const SampleEvaluation e = sample(i, feasible_at(i));
+      const std::string record = cli::encode_evaluation(e.score, e.detail());
+      value_bytes += record.size();
+      store.put(pc::RecordKind::grasp_evaluation, ctx, i, record);
+    }
+    pipegrasp::fea::PositionDeformation d;
+    d.max_deform_mm.assign(kWaypoints, 0.4);
+    for (std::int64_t p = 0; p < 1256; ++p) {
+      d.o2_mm = 4.0 + static_cast<double>(p) * 1e-3;
+      store.put(pc::RecordKind::deformation, deformation_ctx, p, cli::encode_deformation(d));
+    }
+  }
+  const auto bytes = static_cast<double>(fs::file_size(file));
+  state.counters["file_MB"] = bytes / 1e6;
+  state.counters["bytes_per_record"] = bytes / 100'000.0;
+  state.counters["value_bytes_per_record"] = static_cast<double>(value_bytes) / 100'000.0;
+}
+BENCHMARK(BM_EvaluationFileSizePer100k)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -1,8 +1,9 @@
-// `pipegrasp cache stats|verify|vacuum|clear|merge OTHER`: maintenance of the memo cache.
-// Every subcommand prints one JSON object on stdout. A cache file that is missing or not a
-// cache is bad input (exit 2) and is never repaired behind the user's back, except by `clear`,
-// whose purpose is a fresh cache; a merge conflict means the evaluator is not a pure function
-// of its key, which is a bug (exit 1).
+// `pipegrasp cache stats|verify|vacuum|clear|merge OTHER|show ORDER --grasp G`: maintenance and
+// inspection of the memo cache. Every subcommand prints one JSON object on stdout. A cache
+// file that is missing or not a cache is bad input (exit 2) and is never repaired behind the
+// user's back, except by `clear`, whose purpose is a fresh cache; a merge conflict means the
+// evaluator is not a pure function of its key, which is a bug (exit 1). `show` reads the
+// order as `run` does and looks its grasp up under the keys `run` would use.
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -11,8 +12,10 @@
 #include <string>
 
 #include "cache/memo_store.hpp"
+#include "cache_keys.hpp"
 #include "commands.hpp"
 #include "core/input_error.hpp"
+#include "order_context.hpp"
 
 namespace pipegrasp::cli {
 namespace {
@@ -23,6 +26,8 @@ using nlohmann::json;
 struct CacheOptions {
   std::string file{pc::kDefaultCachePath};
   std::string other;
+  std::string order, grasp, root;  // show
+  bool single_ik = false;          // show
 };
 
 pc::MemoStore open_store(const CacheOptions& options, bool create, bool recover) {
@@ -56,6 +61,80 @@ json to_json(const pc::Stats& s) {
 }
 
 void print(const json& j) { std::cout << j.dump(2) << '\n'; }
+
+std::string_view status_name(pipegrasp::evaluate::WaypointStatus status) {
+  switch (status) {
+    case pipegrasp::evaluate::WaypointStatus::ok: return "ok";
+    case pipegrasp::evaluate::WaypointStatus::unreachable: return "unreachable";
+    case pipegrasp::evaluate::WaypointStatus::colliding: return "colliding";
+  }
+  return "?";
+}
+
+// The stored record of one kind under (context, index), decoded by `decode`; null when absent,
+// {"undecodable": bytes} when it is not a record of this version (the run re-evaluates it).
+template <typename Decode>
+json show_record(pc::MemoStore& store, pc::RecordKind kind, const std::string& context, std::uint64_t index,
+                 const Decode& decode) {
+  const auto value = store.get(kind, context, static_cast<std::int64_t>(index));
+  json doc{{"context", context}, {"index", index}};
+  if (!value) {
+    doc["stored"] = false;
+    return doc;
+  }
+  doc["stored"] = true;
+  doc["bytes"] = value->size();
+  if (!decode(*value, doc)) doc["undecodable"] = true;
+  return doc;
+}
+
+// `cache show`: what the cache holds for one grasp of an order, as the run would look it up.
+json show(pc::MemoStore& store, const CacheOptions& options) {
+  namespace ev = pipegrasp::evaluate;
+  const OrderContext context = load_order_context(options.order, options.root);
+  const ev::Problem& problem = *context.problem;
+  const frame::GridGrasp g = parse_grasp_label(options.grasp, problem.pipe(), problem.grid(), "--grasp");
+  const std::string grasp_context = context_key(context.order, *context.robot, *context.cell, options.single_ik);
+  json evaluation = show_record(
+      store, pc::RecordKind::grasp_evaluation, grasp_context, problem.grid().index_of(g),
+      [&](const std::string& bytes, json& doc) {
+        const std::optional<CachedEvaluation> e = decode_evaluation(bytes);
+        if (!e || e->waypoints.size() != problem.waypoint_count()) return false;
+        doc["constraint_cost"] = e->score.constraint_cost;
+        doc["total"] = e->score.total;
+        doc["joint_motion"] = e->score.joint_motion;
+        doc["deformation_mm"] = e->score.deformation_mm;
+        doc["manipulability"] = e->score.manipulability;
+        json statuses = json::array();
+        for (ev::WaypointStatus w : e->waypoints) statuses.push_back(status_name(w));
+        doc["waypoints"] = statuses;
+        json cut = json::array();
+        for (std::size_t i = 0; i < e->cut_segments.size(); ++i) {
+          if (e->cut_segments[i]) cut.push_back(std::to_string(i) + "->" + std::to_string(i + 1));
+        }
+        doc["cut_segments"] = cut;
+        doc["approach_failed"] = e->approach_failed;
+        json path = json::array();
+        for (const auto& q : e->path) path.push_back(json(std::vector<double>(q.begin(), q.end())));
+        doc["path_rad"] = path;
+        return true;
+      });
+  json deformation = show_record(
+      store, pc::RecordKind::deformation, deformation_context_key(problem), problem.grid().position_index(g),
+      [&](const std::string& bytes, json& doc) {
+        const std::optional<fea::PositionDeformation> d = decode_deformation(bytes, problem.waypoint_count());
+        if (!d) return false;
+        doc["o2_mm"] = d->o2_mm;
+        doc["max_deform_mm"] = d->max_deform_mm;
+        return true;
+      });
+  return {{"path", options.file},
+          {"order", options.order},
+          {"grasp", problem.grid().label(problem.pipe(), g)},
+          {"single_ik", options.single_ik},
+          {"grasp_evaluation", evaluation},
+          {"deformation", deformation}};
+}
 
 }  // namespace
 
@@ -105,6 +184,18 @@ void add_cache_command(CLI::App& app) {
                 {{"grasp_evaluation", before.grasp_evaluations},
                  {"deformation", before.deformations}}}});
       });
+
+  CLI::App* show_cmd =
+      cmd->add_subcommand("show", "Print the cached evaluation of one grasp of an order and its position's O2");
+  show_cmd->add_option("ORDER", options->order, "order file (YAML)")->required();
+  show_cmd->add_option("--grasp", options->grasp, "SECTION:LEN_MM:PHI_DEG:THETA_DEG, e.g. S4:79:-155:180")
+      ->required();
+  show_cmd->add_flag("--single-ik", options->single_ik, "the record of a --single-ik run");
+  show_cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");
+  show_cmd->callback([options] {
+    pc::MemoStore store = open_store(*options, false, false);
+    print(show(store, *options));
+  });
 
   CLI::App* merge = cmd->add_subcommand("merge", "Add every record of OTHER that this cache lacks");
   merge->add_option("OTHER", options->other, "cache file to merge in (read only)")->required();

@@ -1,7 +1,10 @@
 #include "order_run.hpp"
 
+#include <bit>
+#include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include "cache_keys.hpp"
 #include "core/input_error.hpp"
@@ -57,6 +60,50 @@ nlohmann::ordered_json exhaustive_json(const evaluate::Problem& problem, const o
   return doc;
 }
 
+// Puts every stored O2 of a grid position into the problem's memo, so that the run solves
+// only positions no earlier run solved. Returns how many were loaded.
+std::uint64_t preload_deformations(const evaluate::Problem& problem, cache::MemoStore& store,
+                                   const std::string& context) {
+  const frame::GraspGrid& grid = problem.grid();
+  std::vector<std::int64_t> indices(grid.position_count());
+  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<std::int64_t>(i);
+  const auto found = store.get_many(cache::RecordKind::deformation, context, indices);
+  fea::DeformationMemo& memo = problem.deformation_memo();
+  std::uint64_t loaded = 0;
+  std::size_t i = 0;
+  for (int section = 0; section < static_cast<int>(problem.pipe().sections().size()); ++section) {
+    for (int len_index = 0; len_index < grid.len_count(section); ++len_index, ++i) {
+      if (!found[i]) continue;
+      std::optional<fea::PositionDeformation> value = decode_deformation(*found[i], memo.waypoint_count());
+      if (!value) continue;  // another format or damaged: solved again
+      const frame::Grasp position = grid.grasp({section, len_index, 0, 0});
+      if (memo.insert(section, position.len_m, std::move(*value))) ++loaded;
+    }
+  }
+  return loaded;
+}
+
+// Puts the O2 of every grid position the run solved into the store and flushes. Returns how
+// many. A memo entry off the grid (none today) has no position index and is not stored.
+std::uint64_t store_deformations(const evaluate::Problem& problem, cache::MemoStore& store,
+                                 const std::string& context) {
+  const frame::GraspGrid& grid = problem.grid();
+  std::uint64_t stored = 0;
+  for (const fea::MemoEntry& entry : problem.deformation_memo().snapshot()) {
+    if (!entry.computed) continue;
+    const double len_index = std::round(entry.len_m * 1000.0 / grid.len_step_mm());
+    if (!(len_index >= 0 && len_index < grid.len_count(entry.section))) continue;
+    const frame::GridGrasp position{entry.section, static_cast<int>(len_index), 0, 0};
+    // Stored under a position's index only when that position's len is exactly this len.
+    if (std::bit_cast<std::uint64_t>(grid.grasp(position).len_m) != std::bit_cast<std::uint64_t>(entry.len_m)) continue;
+    store.put(cache::RecordKind::deformation, context, static_cast<std::int64_t>(grid.position_index(position)),
+              encode_deformation(entry.deformation));
+    ++stored;
+  }
+  store.flush();
+  return stored;
+}
+
 }  // namespace
 
 cache::MemoStore open_cache(const std::string& option) {
@@ -98,7 +145,7 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
     const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
     for (std::size_t i = 0; i < grasps.size(); ++i) {
       std::optional<evaluate::GraspScore> score;
-      if (found[i]) score = decode_score(*found[i]);
+      if (found[i]) score = decode_evaluation_score(*found[i], problem_.waypoint_count());
       if (score) {
         scores[i] = *score;
         ++hits_;
@@ -116,12 +163,17 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
   }
   if (!misses_.empty()) {
     miss_scores_.resize(misses_.size());
-    evaluator_.evaluate(misses_, miss_scores_);
+    if (miss_records_.size() < misses_.size()) miss_records_.resize(misses_.size());
+    // The detail is a view into the evaluating thread's workspace, valid only during the call:
+    // its part of the record is encoded there, the score's part afterwards.
+    evaluator_.evaluate(misses_, miss_scores_, [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
+      begin_evaluation_record(detail, miss_records_[j]);
+    });
     for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
     try {
       for (std::size_t j = 0; j < misses_.size(); ++j) {
-        store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]],
-                    encode_score(miss_scores_[j]));
+        finish_evaluation_record(miss_scores_[j], miss_records_[j]);
+        store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
       }
       store_->flush();
     } catch (const cache::CacheError& e) {
@@ -138,15 +190,25 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
   evaluate::EvaluationOptions evaluation;
   evaluation.single_ik = settings.single_ik;
 
+  if (optimiser.algorithm == "exhaustive" && settings.single_ik) {
+    throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
+  }
   OrderRunOutcome outcome;
   outcome.context_key = context_key(context.order, *context.robot, *context.cell, settings.single_ik);
+  outcome.deformation_context_key = deformation_context_key(problem);
+  cache::MemoStore* store = settings.store != nullptr && settings.store->enabled() ? settings.store : nullptr;
+  if (store != nullptr) {
+    try {
+      outcome.deformations.loaded = preload_deformations(problem, *store, outcome.deformation_context_key);
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache read failed, solving every deformation: " << e.what() << '\n';
+    }
+  }
+  const std::uint64_t solves_before = problem.deformation_memo().misses();
   RunInfo& run = outcome.run;
   run.algorithm = optimiser.algorithm;
   run.single_ik = settings.single_ik;
   if (optimiser.algorithm == "exhaustive") {
-    if (settings.single_ik) {
-      throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
-    }
     optimise::ExhaustiveSettings exhaustive;
     exhaustive.threads = settings.threads;
     exhaustive.survey = settings.survey;
@@ -178,6 +240,14 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
   }
   evaluate::EvaluationWorkspace workspace(problem);
   evaluate::evaluate(problem, workspace, outcome.best, evaluation, &outcome.report);
+  outcome.deformations.computed = problem.deformation_memo().misses() - solves_before;
+  if (store != nullptr && outcome.deformations.computed > 0) {
+    try {
+      outcome.deformations.stored = store_deformations(problem, *store, outcome.deformation_context_key);
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache write failed, deformations not stored: " << e.what() << '\n';
+    }
+  }
   return outcome;
 }
 

@@ -16,9 +16,10 @@
 namespace pipegrasp::cli {
 
 /// An optimise::BatchEvaluator that looks every grasp up in the memo store (one get_many per
-/// batch), evaluates only the misses with an evaluate::ParallelEvaluator, stores them and
-/// flushes once per batch. Because a stored score is the exact bytes of an earlier evaluation
-/// of the same key (cache_keys.hpp), the scores are bit-identical with a cold, warm or disabled
+/// batch), evaluates only the misses with an evaluate::ParallelEvaluator, stores each as a
+/// complete evaluation record (score and detail, cache_keys.hpp; encoded on the evaluating
+/// thread) and flushes once per batch. Because a stored score is the exact bytes of an earlier
+/// evaluation of the same key, the scores are bit-identical with a cold, warm or disabled
 /// cache. A store failure after open (disk full, lock timeout) is reported once on stderr and
 /// the evaluator carries on without the cache, with the same results.
 ///
@@ -48,6 +49,14 @@ class CachedEvaluator {
   std::vector<frame::GridGrasp> misses_;
   std::vector<std::size_t> miss_at_;
   std::vector<evaluate::GraspScore> miss_scores_;
+  std::vector<std::string> miss_records_;  ///< one slot per miss, written by its evaluating thread
+};
+
+/// What run_order did with the deformation (O2) records of the memo store.
+struct DeformationCacheUse {
+  std::uint64_t loaded = 0;    ///< records preloaded into the problem's DeformationMemo
+  std::uint64_t computed = 0;  ///< FEA solves during the run (DeformationMemo misses)
+  std::uint64_t stored = 0;    ///< positions solved during the run and put into the store
 };
 
 /// Opens the evaluation cache named by a --cache option: "off" gives MemoStore::disabled();
@@ -72,12 +81,17 @@ struct OrderRunOutcome {
   evaluate::GraspReport report;  ///< the detailed evaluation of `best`
   RunInfo run;                   ///< everything but `seconds`
   std::string context_key;
+  std::string deformation_context_key;
+  DeformationCacheUse deformations;
 };
 
 /// Optimises `context`'s order as `settings` say (the metaheuristics through CachedEvaluator;
 /// the exhaustive search uncached, since its bounded evaluations are not complete scores) and
-/// evaluates the best grasp in detail. Throws InputError for settings the order cannot use
-/// (--single-ik with exhaustive).
+/// evaluates the best grasp in detail. With a store, every algorithm first preloads the
+/// problem's DeformationMemo with the stored O2 of every grid position (one get_many), and in
+/// the end stores the positions the run solved. Throws InputError for settings the order
+/// cannot use (--single-ik with exhaustive). The problem's memo keeps what the run solved or
+/// loaded, so run an order's context once.
 OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& settings);
 
 }  // namespace pipegrasp::cli

@@ -522,22 +522,57 @@ std::size_t DeformationMemo::KeyHash::operator()(const Key& k) const noexcept {
       static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.section)));
 }
 
+DeformationMemo::Key DeformationMemo::key_of(int section, double len_m) noexcept {
+  const double len = len_m == 0 ? 0.0 : len_m;  // −0 and +0 are one position
+  return Key{section, std::bit_cast<std::uint64_t>(len)};
+}
+
 const PositionDeformation& DeformationMemo::get(int section, double len_m,
                                                 DeformationWorkspace& workspace) {
-  const double len = len_m == 0 ? 0.0 : len_m;  // −0 and +0 are one position
-  const Key key{section, std::bit_cast<std::uint64_t>(len)};
+  const Key key = key_of(section, len_m);
   {
     std::shared_lock lock(mutex_);
     if (auto it = entries_.find(key); it != entries_.end()) {
       hits_.fetch_add(1, std::memory_order_relaxed);
-      return it->second;
+      return it->second.value;
     }
   }
   // Computed outside the lock so that threads solving different positions do not serialise.
   PositionDeformation value = deformation(*model_, section, len_m, orientations_, workspace);
   misses_.fetch_add(1, std::memory_order_relaxed);
   std::unique_lock lock(mutex_);
-  return entries_.try_emplace(key, std::move(value)).first->second;
+  return entries_.try_emplace(key, Entry{std::move(value), true}).first->second.value;
+}
+
+bool DeformationMemo::insert(int section, double len_m, PositionDeformation value) {
+  if (value.max_deform_mm.size() != orientations_.size()) {
+    throw std::invalid_argument("DeformationMemo::insert: " +
+                                std::to_string(value.max_deform_mm.size()) +
+                                " waypoint deformations for a trajectory of " +
+                                std::to_string(orientations_.size()));
+  }
+  if (section < 0 || section >= model_->section_count()) {
+    throw std::out_of_range("DeformationMemo::insert: no section " + std::to_string(section));
+  }
+  const Key key = key_of(section, len_m);
+  std::unique_lock lock(mutex_);
+  return entries_.try_emplace(key, Entry{std::move(value), false}).second;
+}
+
+std::vector<MemoEntry> DeformationMemo::snapshot() const {
+  std::vector<MemoEntry> out;
+  {
+    std::shared_lock lock(mutex_);
+    out.reserve(entries_.size());
+    for (const auto& [key, entry] : entries_) {
+      out.push_back({key.section, std::bit_cast<double>(key.len_bits), entry.value, entry.computed});
+    }
+  }
+  // Sorted outside the lock; the map's order is unspecified, a caller's output should not be.
+  std::sort(out.begin(), out.end(), [](const MemoEntry& a, const MemoEntry& b) {
+    return a.section != b.section ? a.section < b.section : a.len_m < b.len_m;
+  });
+  return out;
 }
 
 std::size_t DeformationMemo::size() const {

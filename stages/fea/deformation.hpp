@@ -146,6 +146,19 @@ DisplacedShape displaced_shape(const FeaModel& model, int section, double len_m,
                                const Eigen::Vector3d& g_pipe, DeformationWorkspace& workspace,
                                double scale = 1.0);
 
+/// Bump whenever a change to the FEA can change any PositionDeformation (element formulation,
+/// subdivision, loads, the maxDeform or O2 sums). It is part of the key under which the memo
+/// cache stores deformations, so stale stored results can never be reused.
+inline constexpr int kDeformationVersion = 1;
+
+/// One entry of a DeformationMemo, as snapshot() copies it.
+struct MemoEntry {
+  int section = 0;
+  double len_m = 0;
+  PositionDeformation deformation;
+  bool computed = false;  ///< computed by get() in this memo, not added by insert()
+};
+
 /// Memo of PositionDeformation by grasp position for one run (one FeaModel, one trajectory).
 /// Keyed by (section, exact len_m bits): grid positions len = index · step are reproduced
 /// exactly, so a grasp grid hits it for every φ, θ. Thread-safe: lookups take a shared lock;
@@ -153,6 +166,12 @@ DisplacedShape displaced_shape(const FeaModel& model, int section, double len_m,
 /// compute the same position; both get bit-identical values and the first insert wins).
 /// Entries are never evicted, so returned references stay valid for the memo's lifetime.
 /// The FeaModel must outlive the memo.
+///
+/// Preloading. insert() adds results computed earlier (by the memo cache, for an identical
+/// model and trajectory), so that get() returns them without solving; snapshot() lists what the
+/// memo holds, with the entries get() computed marked, so that a caller can store exactly
+/// those. Results stay bit-identical as long as inserted values are earlier get() results of
+/// the same model and orientations: the caller vouches for that (the cache key does).
 class DeformationMemo {
  public:
   DeformationMemo(const FeaModel& model, std::vector<Eigen::Matrix3d> pipe_orientations);
@@ -161,8 +180,20 @@ class DeformationMemo {
   double o2_mm(int section, double len_m, DeformationWorkspace& workspace) {
     return get(section, len_m, workspace).o2_mm;
   }
+  /// Adds `value` for position (section, len_m) unless the memo holds that position already
+  /// (then the held value is kept, as get() would have returned it). Returns whether it was
+  /// added. Throws std::invalid_argument when value.max_deform_mm does not have one entry per
+  /// waypoint, or section is not a section of the model (std::out_of_range); it does not solve.
+  bool insert(int section, double len_m, PositionDeformation value);
+  /// A copy of every entry, sorted by section, then len. Takes the shared lock while copying,
+  /// so other threads may go on evaluating; an entry they add meanwhile may be missing.
+  std::vector<MemoEntry> snapshot() const;
+
+  /// Waypoints per result (the trajectory's length).
+  std::size_t waypoint_count() const noexcept { return orientations_.size(); }
   std::size_t size() const;
   std::uint64_t hits() const;
+  /// get() calls that solved (a position solved by two threads at once counts twice).
   std::uint64_t misses() const;
 
  private:
@@ -174,10 +205,15 @@ class DeformationMemo {
   struct KeyHash {
     std::size_t operator()(const Key& k) const noexcept;
   };
+  struct Entry {
+    PositionDeformation value;
+    bool computed;
+  };
+  static Key key_of(int section, double len_m) noexcept;
   const FeaModel* model_;
   std::vector<Eigen::Matrix3d> orientations_;
   mutable std::shared_mutex mutex_;
-  std::unordered_map<Key, PositionDeformation, KeyHash> entries_;
+  std::unordered_map<Key, Entry, KeyHash> entries_;
   std::atomic<std::uint64_t> hits_{0}, misses_{0};
 };
 

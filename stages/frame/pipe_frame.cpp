@@ -275,9 +275,16 @@ GraspGrid::GraspGrid(const PipeFrame& frame, double len_step_mm, double phi_step
   for (const Section& s : frame.sections()) {
     const int count = static_cast<int>(std::floor(s.length_m * 1000.0 / len_step_mm + 1e-9)) + 1;
     offsets_.push_back(size_);
+    position_offsets_.push_back(position_count_);
     len_counts_.push_back(count);
     size_ += static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(phi_count_) * 2u;
+    position_count_ += static_cast<std::uint64_t>(count);
   }
+}
+
+std::uint64_t GraspGrid::position_index(const GridGrasp& g) const {
+  return position_offsets_.at(static_cast<std::size_t>(g.section)) +
+         static_cast<std::uint64_t>(g.len_index);
 }
 
 std::uint64_t GraspGrid::index_of(const GridGrasp& g) const {

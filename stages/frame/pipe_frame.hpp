@@ -161,6 +161,12 @@ class GraspGrid {
 
   std::uint64_t index_of(const GridGrasp& g) const;
   GridGrasp at(std::uint64_t index) const;
+
+  /// Grasp positions (section, len): what a grasp's deformation depends on, independent of φ
+  /// and θ. Positions are numbered like the grid, sections in order, then len, so
+  /// position_index(g) = index_of(g) / (2 · phi_count()), and 0 ≤ it < position_count().
+  std::uint64_t position_count() const noexcept { return position_count_; }
+  std::uint64_t position_index(const GridGrasp& g) const;
   double len_mm(const GridGrasp& g) const { return g.len_index * len_step_mm_; }
   double phi_deg(const GridGrasp& g) const { return -180.0 + g.phi_index * phi_step_deg_; }
   Grasp grasp(const GridGrasp& g) const;
@@ -173,7 +179,9 @@ class GraspGrid {
   int phi_count_;
   std::vector<int> len_counts_;
   std::vector<std::uint64_t> offsets_;
+  std::vector<std::uint64_t> position_offsets_;
   std::uint64_t size_ = 0;
+  std::uint64_t position_count_ = 0;
 };
 
 }  // namespace pipegrasp::frame

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -100,6 +101,11 @@ class Batch : public ::testing::Test {
 TEST_F(Batch, RerunHitsTheCacheForEveryGraspAndGivesTheSameResult) {
   order("a", "p");
   ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out cold"), 0) << stderr_of();
+  std::vector<pipegrasp::cache::Record> after_cold;
+  {
+    auto store = pipegrasp::cache::MemoStore::open(work_ / "c.sqlite");
+    after_cold = store.dump();
+  }
   ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out warm"), 0) << stderr_of();
   ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache off --out off"), 0) << stderr_of();
   const json cold = load("cold/p/result.json"), warm = load("warm/p/result.json"), off = load("off/p/result.json");
@@ -109,6 +115,65 @@ TEST_F(Batch, RerunHitsTheCacheForEveryGraspAndGivesTheSameResult) {
   EXPECT_EQ(off["cache_hits"], 0);
   EXPECT_EQ(without_volatile(cold), without_volatile(warm));
   EXPECT_EQ(without_volatile(cold), without_volatile(off));
+  // Both kinds were stored by the cold run, and the warm one found everything it needed: it
+  // added no record of either kind.
+  const auto count = [](const std::vector<pipegrasp::cache::Record>& records, pipegrasp::cache::RecordKind kind) {
+    return std::count_if(records.begin(), records.end(), [&](const auto& r) { return r.kind == kind; });
+  };
+  EXPECT_GT(count(after_cold, pipegrasp::cache::RecordKind::grasp_evaluation), 0);
+  EXPECT_GT(count(after_cold, pipegrasp::cache::RecordKind::deformation), 0);
+  auto store = pipegrasp::cache::MemoStore::open(work_ / "c.sqlite");
+  EXPECT_EQ(store.dump(), after_cold);
+  // `cache stats` counts them.
+  ASSERT_EQ(pipegrasp("cache stats --cache c.sqlite", "stats"), 0) << stderr_of("stats");
+  const json stats = json::parse(read_file(work_ / "stats.stdout"));
+  EXPECT_EQ(stats["records"]["grasp_evaluation"], count(after_cold, pipegrasp::cache::RecordKind::grasp_evaluation));
+  EXPECT_EQ(stats["records"]["deformation"], count(after_cold, pipegrasp::cache::RecordKind::deformation));
+  EXPECT_EQ(stats["contexts"], 2);  // one grasp context, one deformation context
+}
+
+TEST_F(Batch, CacheShowPrintsTheStoredEvaluationAndDeformationOfAGrasp) {
+  order("a", "p");
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out o"), 0) << stderr_of();
+  const json result = load("o/p/result.json");
+  const std::string label = result["grasp"]["label"];
+  ASSERT_EQ(pipegrasp("cache show jobs/a/p.yaml --grasp " + label + " --cache c.sqlite", "show"), 0)
+      << stderr_of("show");
+  const json shown = json::parse(read_file(work_ / "show.stdout"));
+  const json& evaluation = shown["grasp_evaluation"];
+  ASSERT_EQ(evaluation["stored"], true);
+  EXPECT_EQ(evaluation["constraint_cost"], 0);
+  EXPECT_EQ(evaluation["total"], result["cost"]["total"]);
+  EXPECT_EQ(evaluation["path_rad"].size(), result["waypoints"].size());
+  EXPECT_EQ(evaluation["waypoints"], json(std::vector<std::string>(result["waypoints"].size(), "ok")));
+  const json& deformation = shown["deformation"];
+  ASSERT_EQ(deformation["stored"], true);
+  EXPECT_EQ(deformation["o2_mm"], evaluation["deformation_mm"]);
+  EXPECT_EQ(deformation["max_deform_mm"].size(), result["waypoints"].size());
+  // The same grasp under --single-ik was never evaluated; a grasp off the grid is bad input.
+  ASSERT_EQ(pipegrasp("cache show jobs/a/p.yaml --grasp " + label + " --single-ik --cache c.sqlite", "show"), 0);
+  EXPECT_EQ(json::parse(read_file(work_ / "show.stdout"))["grasp_evaluation"]["stored"], false);
+  EXPECT_EQ(pipegrasp("cache show jobs/a/p.yaml --grasp S1:1:0:0 --cache c.sqlite", "show"), 2);
+}
+
+TEST_F(Batch, AnOrderOnAnotherRobotReusesTheDeformationsOnly) {
+  order("a", "p");
+  order("a", "k", 1, [](std::string& t) {
+    replace_once(t, "robot: ../robots/abb_irb2400_10.yaml", "robot: ../robots/kuka_kr6_r700_sixx.yaml");
+  });
+  ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out o"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("run jobs/a/k.yaml --cache c.sqlite --out o"), 0) << stderr_of();
+  ASSERT_EQ(pipegrasp("run jobs/a/k.yaml --cache off --out off"), 0) << stderr_of();
+  EXPECT_EQ(load("o/k/result.json")["cache_hits"], 0);
+  EXPECT_EQ(without_volatile(load("o/k/result.json")), without_volatile(load("off/k/result.json")));
+  auto store = pipegrasp::cache::MemoStore::open(work_ / "c.sqlite");
+  std::set<std::string> grasp_contexts, deformation_contexts;
+  for (const auto& r : store.dump()) {
+    auto& contexts = r.kind == pipegrasp::cache::RecordKind::grasp_evaluation ? grasp_contexts : deformation_contexts;
+    contexts.insert(r.context);
+  }
+  EXPECT_EQ(grasp_contexts.size(), 2u);
+  EXPECT_EQ(deformation_contexts.size(), 1u);
 }
 
 TEST_F(Batch, EveryInputOfTheEvaluationChangesTheKeyAndNothingElseDoes) {

@@ -292,5 +292,46 @@ TEST(FeaSolver, MemoIsSharedSafelyByThreads) {
   EXPECT_EQ(memo.hits() + memo.misses(), 6 * positions.size());
 }
 
+TEST(FeaSolver, MemoPreloadedWithEarlierResultsSolvesNothingAndListsOnlyWhatItSolved) {
+  const FeaModel model(test::pipe1());
+  std::vector<Eigen::Matrix3d> rs;
+  std::mt19937_64 rng(4);
+  for (int i = 0; i < 5; ++i) rs.push_back(Eigen::AngleAxisd(0.7, random_direction(rng)).toRotationMatrix());
+  DeformationWorkspace ws;
+  DeformationMemo earlier(model, rs);
+  for (int s = 0; s < 3; ++s) (void)earlier.get(s, 0.05, ws);
+  const std::vector<MemoEntry> solved = earlier.snapshot();
+  ASSERT_EQ(solved.size(), 3u);
+  for (std::size_t k = 0; k < solved.size(); ++k) {
+    EXPECT_EQ(solved[k].section, static_cast<int>(k));  // sorted
+    EXPECT_EQ(solved[k].len_m, 0.05);
+    EXPECT_TRUE(solved[k].computed);
+  }
+
+  DeformationMemo later(model, rs);
+  for (const MemoEntry& e : solved) EXPECT_TRUE(later.insert(e.section, e.len_m, e.deformation));
+  EXPECT_FALSE(later.insert(0, 0.05, solved[1].deformation));  // the held value is kept
+  for (const MemoEntry& e : solved) {
+    const PositionDeformation& got = later.get(e.section, e.len_m, ws);
+    EXPECT_EQ(got.o2_mm, e.deformation.o2_mm);
+    EXPECT_EQ(got.max_deform_mm, e.deformation.max_deform_mm);
+  }
+  EXPECT_EQ(later.misses(), 0u);
+  EXPECT_EQ(later.hits(), 3u);
+  (void)later.get(3, -0.0, ws);  // −0 is position 0
+  EXPECT_FALSE(later.insert(3, 0.0, solved[0].deformation));
+  const std::vector<MemoEntry> all = later.snapshot();
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(std::count_if(all.begin(), all.end(), [](const MemoEntry& e) { return e.computed; }), 1);
+  EXPECT_EQ(all.back().section, 3);
+  EXPECT_EQ(all.back().deformation.o2_mm, deformation(model, 3, 0.0, rs, ws).o2_mm);
+
+  PositionDeformation short_value = solved[0].deformation;
+  short_value.max_deform_mm.pop_back();
+  EXPECT_THROW(later.insert(0, 0.1, short_value), std::invalid_argument);
+  EXPECT_THROW(later.insert(model.section_count(), 0.0, solved[0].deformation), std::out_of_range);
+  EXPECT_EQ(later.waypoint_count(), rs.size());
+}
+
 }  // namespace
 }  // namespace pipegrasp::fea

@@ -201,5 +201,18 @@ TEST(GraspGrid, EnumeratesEveryGraspOnce) {
   EXPECT_EQ(coarse.len_count(2), 6);  // 150 mm: 0 … 150
 }
 
+TEST(GraspGrid, NumbersPositionsLikeTheGridWithoutPhiAndTheta) {
+  const PipeFrame frame = PipeFrame::build(pipe1());
+  const GraspGrid grid(frame, 1.0, 1.0);
+  EXPECT_EQ(grid.position_count(), 1256u);
+  for (std::uint64_t i = 0; i < grid.size(); i += 997) {
+    EXPECT_EQ(grid.position_index(grid.at(i)), i / (2u * 360u)) << i;
+  }
+  EXPECT_EQ(grid.position_index(grid.at(grid.size() - 1)), grid.position_count() - 1);
+  EXPECT_EQ(grid.position_index({1, 0, 0, 0}), 201u);
+  EXPECT_EQ(grid.position_index({1, 0, 0, 0}), grid.position_index({1, 0, 359, 1}));
+  EXPECT_THROW((void)grid.position_index({6, 0, 0, 0}), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace pipegrasp::frame
