@@ -2,6 +2,8 @@
 // Each subcommand registers itself on the CLI11 app; main() maps errors to exit statuses:
 // InputError → 2 (bad input, message on stderr), any other exception → 1 (internal error).
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace pipegrasp::cli {
@@ -13,5 +15,7 @@ void add_run_command(CLI::App& app);
 void add_cache_command(CLI::App& app);
 void add_batch_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+/// `command_line` is the command as typed, recorded with the benchmark's results.
+void add_bench_command(CLI::App& app, const std::string& command_line);
 
 }  // namespace pipegrasp::cli

@@ -1,4 +1,6 @@
-add_library(pipegrasp_optimise STATIC optimiser.cpp neighbourhood.cpp bees.cpp ga.cpp pso.cpp exhaustive.cpp)
+# pagmo2 supplies the peer algorithms the paper's optimisers are benchmarked against (peers.hpp).
+find_package(Pagmo REQUIRED)
+add_library(pipegrasp_optimise STATIC optimiser.cpp neighbourhood.cpp bees.cpp ga.cpp pso.cpp exhaustive.cpp peers.cpp)
 target_link_libraries(pipegrasp_optimise
   PUBLIC pipegrasp_evaluate pipegrasp_frame pipegrasp_parse
-  PRIVATE pipegrasp_warnings)
+  PRIVATE pipegrasp_warnings Pagmo::pagmo)
