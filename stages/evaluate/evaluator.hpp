@@ -16,13 +16,17 @@
 // waypoints (less than 1 µm) there is no direction to move in and αᵢ counts 0.
 // Total = min over paths (w1·O1 + w3·O3) + w2·O2.
 //
-// The path: vertices are the collision-free IK solutions of each waypoint; the cheapest path
-// is found by one forward pass over the layers without edge checks; then its segments are
-// checked for collision (joint-space motion at the collision model's resolution). A failed
-// edge is removed and the search repeated, until the cheapest path passes or none is left —
-// so only edges on candidate paths are ever checked. When none is left, segments are counted
-// as cut where no edge from any vertex still reachable (through passing edges) into the next
-// layer passes; each adds 1 to Cost(C).
+// The path: the IK graph holds every IK solution of each waypoint; the cheapest path is found
+// by one forward pass over the layers, then its vertices (configuration checks) and its
+// segments (joint-space motion at the collision model's resolution) are checked. A failed
+// vertex or edge is removed and the search repeated, until the cheapest path passes or none
+// is left — so only vertices and edges on candidate paths are ever checked, and the path found
+// is the cheapest through collision-free vertices and passing edges. Only when an unreachable
+// waypoint has already made the grasp infeasible, or a report is wanted, are the vertices
+// checked eagerly (each waypoint until it has a free solution, or all of them). When no path is
+// left, every vertex is settled and segments are counted as cut where no edge from any free
+// vertex still reachable (through passing edges) into the next layer passes; each adds 1 to
+// Cost(C).
 //
 // Single-IK mode (paper §6.2.4): one configuration per waypoint from the numeric IK, seeded by
 // the previous waypoint's configuration (waypoint 0 by the robot's zero configuration clamped
@@ -133,9 +137,10 @@ class Problem {
 
 struct EvaluationOptions {
   bool single_ik = false;
-  /// A grasp whose lower bound (path cost without edge checks + w2·O2) is not below this is
-  /// returned without its edges checked, with `total` set to that bound and `bounded` true: it
-  /// cannot beat an incumbent of this cost. kInfinityCost disables the shortcut.
+  /// Stops the evaluation as soon as the cost of a path search (a lower bound on the total, since
+  /// checks only ever remove vertices and edges) plus w2·O2 is not below this, and returns that
+  /// bound as `total` with `bounded` true: the grasp cannot beat an incumbent of this cost.
+  /// kInfinityCost disables the shortcut.
   double cutoff = GraspScore::kInfinityCost;
 };
 
