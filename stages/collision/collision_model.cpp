@@ -9,6 +9,7 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/utility.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -38,6 +39,9 @@ struct CollisionModel::Impl {
   std::vector<std::uint8_t> obstacle_allowed;  ///< bodies × obstacles
   std::vector<std::uint8_t> fixture;           ///< per obstacle
   std::vector<std::pair<int, int>> body_pairs;  ///< checked moving–moving pairs
+  /// Per body pair: both bodies ride on the same joint, so their relative pose, and the
+  /// pair's answer, are the same in every configuration (the carried pipe against the gripper).
+  std::vector<std::uint8_t> rigid_pair;
   /// Body–obstacle pairs the cell does not allow, bodies × obstacles in check order.
   std::vector<std::pair<int, int>> obstacle_pairs;
   /// lever_m[b][j]: a bound on the distance of any point of body b's inflated twin from the
@@ -68,6 +72,11 @@ struct CollisionModel::Impl {
   }
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacle_objects;
   std::vector<fcl::AABBd> obstacle_boxes;  ///< tight world AABB per obstacle
+  /// Oriented boxes of the primitive obstacles (has_obstacle_obb 0 for meshes): a pair whose
+  /// oriented boxes are apart passes without FCL's narrow phase, which costs about as much
+  /// as the rest of a configuration's check together (libccd's MPR for most shape pairs).
+  std::vector<fcl::OBBd> obstacle_obbs;
+  std::vector<std::uint8_t> has_obstacle_obb;
   // A cell of a few dozen obstacles is scanned flat: FCL's tree costs more than it saves there
   // (measured: 20.4 µs against 12.9 µs per configuration in the FIAB cell). Larger cells, such
   // as meshes split into many obstacles, go through the tree.
@@ -117,6 +126,18 @@ fcl::AABBd tight_aabb(const fcl::CollisionGeometryd& geometry, const Eigen::Isom
   const Eigen::Vector3d center = tf * geometry.aabb_center;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(geometry.aabb_radius);
   return fcl::AABBd(center - half, center + half);
+}
+
+// The oriented box of a primitive shape; false for meshes, which keep only their AABB.
+bool oriented_box(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose, fcl::OBBd& box) {
+  const fcl::Transform3d tf(pose.matrix());
+  switch (geometry.getNodeType()) {
+    case fcl::GEOM_BOX: fcl::computeBV(static_cast<const fcl::Boxd&>(geometry), tf, box); return true;
+    case fcl::GEOM_CAPSULE: fcl::computeBV(static_cast<const fcl::Capsuled&>(geometry), tf, box); return true;
+    case fcl::GEOM_CYLINDER: fcl::computeBV(static_cast<const fcl::Cylinderd&>(geometry), tf, box); return true;
+    case fcl::GEOM_SPHERE: fcl::computeBV(static_cast<const fcl::Sphered&>(geometry), tf, box); return true;
+    default: return false;
+  }
 }
 
 // Box tests inline: these run hundreds of times per configuration, and FCL's are out of line.
@@ -237,6 +258,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
       if (robot_pair && x.link == y.link) continue;
       if (allowed_by_cell(x.acm_name, y.acm_name)) continue;
       impl->body_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+      impl->rigid_pair.push_back(x.joint == y.joint ? 1 : 0);
     }
   }
 
@@ -247,6 +269,9 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
     object->setUserData(index_tag(static_cast<int>(o)));
     object->computeAABB();
     impl->obstacle_boxes.push_back(tight_aabb(*obstacles[o].geometry, obstacles[o].world_pose));
+    fcl::OBBd obb;
+    impl->has_obstacle_obb.push_back(oriented_box(*obstacles[o].geometry, obstacles[o].world_pose, obb) ? 1 : 0);
+    impl->obstacle_obbs.push_back(obb);
     impl->environment.registerObject(object.get());
     impl->obstacle_objects.push_back(std::move(object));
   }
@@ -325,6 +350,12 @@ struct CollisionWorkspace::State {
   // World pose of each body; handed to its FCL objects only when a narrow phase needs them.
   std::vector<Eigen::Isometry3d> world;
   std::vector<std::uint8_t> placed, synced;
+  // Oriented box of each inflated twin, computed on demand per placement (obb_state: 0 not
+  // yet, 1 valid, 2 none).
+  std::vector<fcl::OBBd> obbs;
+  std::vector<std::uint8_t> obb_state;
+  // Rigid pairs found clear since the pipe was attached: clear in every configuration.
+  std::vector<std::uint8_t> rigid_clear;
   Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d tcp_T_pipe = Eigen::Isometry3d::Identity();
   int grasped_section = -1;
@@ -350,6 +381,9 @@ struct CollisionWorkspace::State {
     inflated_boxes.resize(m.shapes.size());
     world.resize(m.shapes.size(), Eigen::Isometry3d::Identity());
     placed.resize(m.shapes.size(), 0);
+    obbs.resize(m.shapes.size());
+    obb_state.resize(m.shapes.size(), 0);
+    rigid_clear.resize(m.body_pairs.size(), 0);
     synced.resize(m.shapes.size(), 0);
     for (std::size_t b = 0; b < m.shapes.size(); ++b) {
       exact.emplace_back(std::const_pointer_cast<fcl::CollisionGeometry<double>>(m.shapes[b].exact));
@@ -375,6 +409,7 @@ struct CollisionWorkspace::State {
     if (!placed[b]) {
       placed[b] = 1;
       synced[b] = 0;
+      obb_state[b] = 0;
       const auto& body = model->bodies[b];
       const Eigen::Isometry3d& owner =
           body.kind == CollisionModel::BodyKind::pipe ? pipe_pose : link_poses[static_cast<std::size_t>(body.link)];
@@ -389,6 +424,11 @@ struct CollisionWorkspace::State {
     for (std::size_t b = 0; b < model->bodies.size(); ++b) {
       if (body_active(b)) box(b);
     }
+  }
+
+  const fcl::OBBd* obb(std::size_t b) {
+    if (obb_state[b] == 0) obb_state[b] = oriented_box(*model->shapes[b].inflated, world[b], obbs[b]) ? 1 : 2;
+    return obb_state[b] == 1 ? &obbs[b] : nullptr;
   }
 
   void sync(std::size_t b) {
@@ -447,6 +487,11 @@ struct CollisionWorkspace::State {
   bool obstacle_pair_fails(int body, int obstacle) {
     bool with_margin = true;
     if (obstacle_pair_exempt(body, obstacle, with_margin)) return false;
+    const auto o = static_cast<std::size_t>(obstacle);
+    if (model->has_obstacle_obb[o]) {
+      const fcl::OBBd* own = obb(static_cast<std::size_t>(body));
+      if (own != nullptr && !own->overlap(model->obstacle_obbs[o])) return false;
+    }
     Contact contact{body, obstacle, true, 0};
     if (!too_close(static_cast<std::size_t>(body), *model->obstacle_objects[static_cast<std::size_t>(obstacle)],
                    with_margin, contact)) {
@@ -460,6 +505,9 @@ struct CollisionWorkspace::State {
   // The narrow phase of a checked body pair whose boxes overlap; records a failure.
   bool body_pair_fails(int a, int b) {
     // The twin of b only serves as a prefilter; the test is a's twin against b.
+    const fcl::OBBd* box_a = obb(static_cast<std::size_t>(a));
+    const fcl::OBBd* box_b = obb(static_cast<std::size_t>(b));
+    if (box_a != nullptr && box_b != nullptr && !box_a->overlap(*box_b)) return false;
     Contact c{a, b, false, 0};
     sync(static_cast<std::size_t>(b));
     if (!too_close(static_cast<std::size_t>(a), exact[static_cast<std::size_t>(b)], true, c)) return false;
@@ -518,10 +566,15 @@ struct CollisionWorkspace::State {
       }
     }
     if (!collided) {
-      for (const auto& [a, b] : model->body_pairs) {
+      for (std::size_t p = 0; p < model->body_pairs.size(); ++p) {
+        if (rigid_clear[p]) continue;
+        const auto [a, b] = model->body_pairs[p];
         if (body_pair_exempt(a, b)) continue;
-        if (!boxes_overlap(inflated_boxes[static_cast<std::size_t>(a)], inflated_boxes[static_cast<std::size_t>(b)])) continue;
-        if (body_pair_fails(a, b)) break;
+        if (boxes_overlap(inflated_boxes[static_cast<std::size_t>(a)], inflated_boxes[static_cast<std::size_t>(b)]) &&
+            body_pair_fails(a, b)) {
+          break;
+        }
+        if (model->rigid_pair[p]) rigid_clear[p] = 1;
       }
     }
     if (collided && contact) *contact = found;
@@ -536,6 +589,7 @@ CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
 
 void CollisionWorkspace::attach_pipe(const Eigen::Isometry3d& tcp_T_pipe, int grasped_section) {
   State& s = *state_;
+  std::fill(s.rigid_clear.begin(), s.rigid_clear.end(), 0);
   s.tcp_T_pipe = tcp_T_pipe;
   s.grasped_section = grasped_section;
   s.pipe_attached = true;
@@ -552,6 +606,7 @@ void CollisionWorkspace::attach_pipe(const Eigen::Isometry3d& tcp_T_pipe, int gr
 }
 
 void CollisionWorkspace::detach_pipe() {
+  std::fill(state_->rigid_clear.begin(), state_->rigid_clear.end(), 0);
   state_->pipe_attached = false;
   state_->grasped_section = -1;
 }
@@ -645,7 +700,9 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         reschedule(p, k, gap_m, s.speed_from[static_cast<std::size_t>(body)][0]);
         continue;
       }
-      const auto [a, b] = m.body_pairs[static_cast<std::size_t>(p) - obstacle_pairs];
+      const std::size_t pair = static_cast<std::size_t>(p) - obstacle_pairs;
+      if (s.rigid_clear[pair]) continue;  // clear for the whole segment
+      const auto [a, b] = m.body_pairs[pair];
       if (s.body_pair_exempt(a, b)) continue;
       const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
       double gap_m = 0;
@@ -655,6 +712,10 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         if (gap_m <= 0 && s.body_pair_fails(a, b)) break;
       } else {
         gap_m = box_gap(s.inflated_boxes[ua], s.inflated_boxes[ub]);
+      }
+      if (m.rigid_pair[pair]) {
+        s.rigid_clear[pair] = 1;
+        continue;
       }
       // Relative to the body nearer the base only the joints between the two move.
       const int joint_a = m.bodies[ua].joint, joint_b = m.bodies[ub].joint;

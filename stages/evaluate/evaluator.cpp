@@ -512,16 +512,20 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     if (all_pass) break;
   }
   if (path_cost == kInfinity && !report) {
-    // No path is left: settle every vertex, then Cost(C) as for an eager check.
+    // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
+    // have a free solution), then, if every waypoint has one, every vertex for the cut count.
     for (std::size_t i = 0; i < n; ++i) {
       bool any = false;
-      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) any = vertex_free(s, i, v, nullptr) || any;
+      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1] && !any; ++v) any = vertex_free(s, i, v, nullptr);
       if (!any) {
         cost += 1;
         s.status[i] = WaypointStatus::colliding;
       }
     }
     if (cost > 0) return infeasible(cost, report);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) vertex_free(s, i, v, nullptr);
+    }
   }
   if (report) report->edges_checked = checked;
   if (path_cost == kInfinity) {
