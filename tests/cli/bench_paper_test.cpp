@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -122,6 +123,28 @@ TEST_F(BenchPaper, WritesTablesCsvAndFiguresIndependentlyOfJobs) {
             without_time_columns(read_file(work_ / "two" / "runs.csv")));
   EXPECT_EQ(without_time_columns(read_file(one / "single_ik.csv")),
             without_time_columns(read_file(work_ / "two" / "single_ik.csv")));
+}
+
+// The paper's success test on its own problems: BA with set No. 7 and Str3 reaches the
+// certified optimum of each paper pipe (jobs/benchmark/known_optima.yaml) within ±0.1% on
+// every seed 1–10.
+TEST_F(BenchPaper, BeesStr3Set7ReachesTheCertifiedOptimumOfEveryPipeOnSeedsOneToTen) {
+  ASSERT_EQ(pipegrasp("bench paper --runs 10 --sets 7 --strategies str3 --algorithms bees --no-single-ik --jobs 2 "
+                      "--out out --orders '" + std::string(PIPEGRASP_SOURCE_DIR) + "/jobs'"),
+            0)
+      << stderr_text();
+  const auto rows = csv_rows(read_file(work_ / "out" / "runs.csv"));
+  ASSERT_EQ(rows.size(), 1u + 3 * 10);
+  const auto column = [&](const std::string& name) {
+    const auto& header = rows.front();
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t pipe = column("pipe"), seed = column("seed"), success = column("success"),
+                    best = column("best_grasp"), total = column("best_total");
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    EXPECT_EQ(rows[r].at(success), "1") << rows[r].at(pipe) << " seed " << rows[r].at(seed) << ": best "
+                                        << rows[r].at(best) << " at " << rows[r].at(total);
+  }
 }
 
 TEST_F(BenchPaper, BadArgumentsExitTwoAndWriteNothing) {
