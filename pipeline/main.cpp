@@ -1,4 +1,9 @@
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -10,6 +15,7 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 1;
 
+#ifdef PIPEGRASP_BENCH_BINARY
 // The command as typed, each argument that needs it quoted for a POSIX shell.
 std::string command_line(int argc, char** argv) {
   std::string line;
@@ -27,13 +33,29 @@ std::string command_line(int argc, char** argv) {
   }
   return line;
 }
+#endif
 
 }  // namespace
 
+// `bench` lives in its own executable, pipegrasp-bench beside this one, because it links
+// pagmo2, whose static initialisation costs about 90 ms per process start: three quarters of
+// a warm nightly batch. `pipegrasp bench …` runs it with the same arguments.
 int main(int argc, char** argv) {
   CLI::App app{"pipegrasp: grasp pose optimisation for robotic pipe-assembly cells", "pipegrasp"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pipegrasp 0.1.0");
+#ifdef PIPEGRASP_BENCH_BINARY
+  pipegrasp::cli::add_bench_command(app, command_line(argc, argv));
+#else
+  if (argc > 1 && std::string(argv[1]) == "bench") {
+    std::error_code error;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+    const std::filesystem::path bench = self.parent_path() / "pipegrasp-bench";
+    if (!error) ::execv(bench.c_str(), argv);
+    std::cerr << "pipegrasp: internal error: cannot run " << bench.string() << ": "
+              << (error ? error.message() : std::strerror(errno)) << '\n';
+    return kExitInternal;
+  }
   pipegrasp::cli::add_validate_command(app);
   pipegrasp::cli::add_ik_command(app);
   pipegrasp::cli::add_evaluate_command(app);
@@ -41,7 +63,8 @@ int main(int argc, char** argv) {
   pipegrasp::cli::add_cache_command(app);
   pipegrasp::cli::add_batch_command(app);
   pipegrasp::cli::add_export_command(app);
-  pipegrasp::cli::add_bench_command(app, command_line(argc, argv));
+  app.add_subcommand("bench", "Benchmarks of the whole pipeline (see `pipegrasp bench --help`)");
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -1,3 +1,3 @@
 pipegrasp_add_test(optimise_tests
   SOURCES random_test.cpp neighbourhood_test.cpp bees_test.cpp ga_pso_test.cpp run_test.cpp peers_test.cpp
-  LIBS pipegrasp_optimise Threads::Threads)
+  LIBS pipegrasp_optimise pipegrasp_peers Threads::Threads)
