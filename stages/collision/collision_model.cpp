@@ -636,8 +636,9 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   // whose inflated boxes are g apart at state k stays apart, and passes, for every state
   // within g·steps/speed of k. Each pair is evaluated only at the states where its last
   // clearance runs out; the others pass without FK or narrow phase. Every interior state
-  // k/steps, 0 < k < steps, gets the same answer as configuration_free would give it, and the
-  // first failing state's first failing pair, in configuration_free's order, is reported.
+  // k/steps, 0 < k < steps, gets the same answer as configuration_free would give it. The
+  // contact reported is configuration_free's at the middle state (steps ≥ 4) when that one
+  // fails, else the first failing state's first failing pair in configuration_free's order.
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     auto& speed = s.speed_from[b];
     speed[kDof] = 0;
@@ -671,6 +672,20 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   };
   int evaluated = 0;
   kinematics::Joints q;
+  // The middle state first, in full: a collision between two free end states lies away from
+  // both more often than not, and a sweep would reach it only after half the segment — the
+  // IK graph's cut segments, where every motion collides, cost tens of such sweeps.
+  if (steps >= 4) {
+    ++evaluated;
+    const double t = static_cast<double>(steps / 2) / steps;
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
+    s.place(q);
+    if (!s.check(phase, contact)) {
+      if (states_checked) *states_checked = evaluated;
+      return false;
+    }
+    s.collided = false;
+  }
   for (int k = 1; k < steps; ++k) {
     auto& due = bucket[static_cast<std::size_t>(k)];
     if (due.empty()) continue;

@@ -126,8 +126,11 @@ class CollisionWorkspace {
   bool configuration_free(const kinematics::Joints& q, Phase phase, Contact* contact = nullptr);
 
   /// True when every interior state of the joint-space motion q0 → q1 (at the model's
-  /// resolution) is free. States are visited coarse to fine and the check stops at the
-  /// first failing one; `states_checked` (when given) receives the number visited.
+  /// resolution) is free: exactly the answer of configuration_free at each of them. The middle
+  /// state is checked first; then a sweep evaluates each pair only at the states where its
+  /// clearance at an earlier one may have run out (see the source). On failure `contact` gets
+  /// the middle state's first failing pair, or else the first failing state's; `states_checked`
+  /// (when given) receives the number of states at which anything was evaluated.
   bool segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1, Phase phase,
                     Contact* contact = nullptr, int* states_checked = nullptr);
 

@@ -281,9 +281,10 @@ TEST(LargeCells, GiveTheSameAnswersThroughTheBroadphaseTree) {
 }
 
 TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
-  // The certified sweep must give every segment the answer, and a failing one the contact,
-  // that configuration_free gives at its first failing interior state. Random motions of the
-  // robot carrying Pipe1 through the FIAB cell, at random grasps, near fixture and in flight.
+  // The certified sweep must give every segment the answer configuration_free gives its
+  // interior states, and a failing one the contact of its middle state or else of its first
+  // failing state. Random motions of the robot carrying Pipe1 through the FIAB cell, at random
+  // grasps, near the fixture and in flight.
   const Cell cell = Cell::load(source_jobs() / "cells" / "fiab.yaml", source_jobs());
   const kinematics::Robot robot = abb_robot(cell);
   const frame::PipeFrame pipe = frame::PipeFrame::build(pipegrasp::test::paper_pipe1_spec());
@@ -316,17 +317,20 @@ TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
     double largest = 0;
     for (std::size_t j = 0; j < q1.size(); ++j) largest = std::max(largest, std::fabs(q1[j] - q0[j]));
     const int steps = std::max(1, static_cast<int>(std::ceil(largest / default_settings().max_joint_step_rad - 1e-12)));
-    bool expected = true;
-    Contact expected_contact;
-    for (int k = 1; k < steps && expected; ++k) {
+    auto state = [&](int k) {
       kinematics::Joints q;
       for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + (q1[j] - q0[j]) * (static_cast<double>(k) / steps);
-      expected = reference.configuration_free(q, phase, &expected_contact);
-    }
+      return q;
+    };
+    bool expected = true;
+    Contact expected_contact;
+    // The middle state's contact when it fails, else the first failing state's.
+    if (steps >= 4) expected = reference.configuration_free(state(steps / 2), phase, &expected_contact);
+    for (int k = 1; k < steps && expected; ++k) expected = reference.configuration_free(state(k), phase, &expected_contact);
     Contact contact;
     int states = 0;
     ASSERT_EQ(sweep.segment_free(q0, q1, phase, &contact, &states), expected) << "trial " << trial;
-    EXPECT_LE(states, std::max(0, steps - 1));
+    EXPECT_LE(states, steps);  // the middle state may count twice
     if (expected) {
       ++free_segments;
     } else {
