@@ -53,12 +53,14 @@ TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
   EXPECT_NE(key, cli::context_key(c.order, *c.robot, *c.cell, false));
   EXPECT_NE(key, cli::deformation_context_key(*c.problem, fea::kDeformationVersion + 1));
 
-  // Another robot (and its URDF): a new grasp context, the same deformation context.
+  // Another robot (and its URDF) on the same order: a new grasp context, the same deformation
+  // context.
   const cli::OrderContext kuka = cli::load_order_context(
       std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "nightly" / "pipe1-kuka.yaml", {});
+  const evaluate::Problem on_kuka(c.order, *kuka.robot, *kuka.cell);
   EXPECT_NE(cli::context_key(c.order, *c.robot, *c.cell, false),
-            cli::context_key(kuka.order, *kuka.robot, *kuka.cell, false));
-  EXPECT_EQ(key, cli::deformation_context_key(*kuka.problem));
+            cli::context_key(c.order, *kuka.robot, *kuka.cell, false));
+  EXPECT_EQ(key, cli::deformation_context_key(on_kuka));
 
   auto key_of = [&](const std::function<void(parse::Order&)>& edit) {
     parse::Order order = c.order;

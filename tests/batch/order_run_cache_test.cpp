@@ -198,7 +198,7 @@ TEST_F(OrderRunCache, AnotherPipeOrTrajectoryOrientationFindsNoDeformation) {
        }},
       {"material", [](std::string& t) { replace_once(t, "density_kg_m3: 8960", "density_kg_m3: 8961"); }},
       {"trajectory orientation", [](std::string& t) {
-         replace_once(t, "rpy_deg: [0, 17.143, 51.429]", "rpy_deg: [0, 17.143, 51.43]");
+         replace_once(t, "rpy_deg: [0, 7.5, 56.25]", "rpy_deg: [0, 7.5, 56.3]");
        }},
       {"fea element", [](std::string& t) { replace_once(t, "max_element_mm: 25", "max_element_mm: 20"); }},
       {"len step", [](std::string& t) { replace_once(t, "len_step_mm: 25", "len_step_mm: 20"); }},

@@ -67,7 +67,7 @@ TEST_F(Export, RunWritesTheOrdersFormatsAndTheReport) {
   ASSERT_EQ(result["status"], "optimal") << "the coarse order is expected to be feasible";
   EXPECT_EQ(result["order_file"], "jobs/coarse.yaml");
   EXPECT_EQ(result["approach"]["status"], "ok");
-  EXPECT_EQ(result["approach"]["checked"], true);
+  EXPECT_EQ(result["approach"]["checked"], false);  // planned for the programs, not a constraint
   EXPECT_EQ(result["approach"]["approach_samples"], 20);
   EXPECT_TRUE(fs::exists(dir / "pipe1_fiab.mod"));
   EXPECT_TRUE(fs::exists(dir / "pipe1_fiab.csv"));

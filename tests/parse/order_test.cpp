@@ -17,11 +17,11 @@ TEST(Order, LoadsThePapersPipes) {
   EXPECT_EQ(order.pipe.sections().size(), 8u);
   EXPECT_EQ(order.robot_file, std::filesystem::canonical(kJobs / "robots" / "abb_irb2400_10.yaml"));
   EXPECT_EQ(order.allowed_root, std::filesystem::canonical(kJobs));
-  ASSERT_EQ(order.trajectory.size(), 11u);
+  ASSERT_EQ(order.trajectory.size(), 12u);
   EXPECT_TRUE(order.trajectory[0].translation().isApprox(Eigen::Vector3d(1.200, -0.925, 0.666), 1e-15));
-  // Waypoint 9: yaw 90°, pitch 30°.
+  // Waypoint 10: yaw 90°, pitch 30°.
   const Eigen::Matrix3d expected = rotation_from_rpy(0, deg_to_rad(30), deg_to_rad(90));
-  EXPECT_TRUE(order.trajectory[9].linear().isApprox(expected, 1e-15));
+  EXPECT_TRUE(order.trajectory[10].linear().isApprox(expected, 1e-15));
   EXPECT_NEAR(order.objective.weights[0], 0.5876, 1e-4);
   EXPECT_NEAR(order.objective.ahp_consistency_ratio, 0.0079, 5e-5);
   EXPECT_EQ(order.collision.safety_distance_m, 0.010);
