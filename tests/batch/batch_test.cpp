@@ -16,29 +16,20 @@
 #include <nlohmann/json.hpp>
 
 #include "cache/memo_store.hpp"
+#include "coarse_jobs.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 void write(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << text;
 }
 
-void replace_once(std::string& text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
+using pipegrasp::batch_test::read_file;
+using pipegrasp::batch_test::replace_once;
 
 // Drops the fields that may differ between equivalent runs: timings and how much came from the
 // cache or an earlier run.
@@ -60,14 +51,7 @@ class Batch : public ::testing::Test {
                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(work_);
     fs::create_directories(work_ / "jobs");
-    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
-    base_ = read_file(jobs / "pipe1.yaml");
-    replace_once(base_, "robot: robots/", "robot: ../robots/");
-    replace_once(base_, "cell: cells/", "cell: ../cells/");
-    replace_once(base_, "grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 25, phi_step_deg: 15}");
-    replace_once(base_, "optimiser: {algorithm: bees, strategy: str3, seed: 1}",
-                 "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 3}");
+    base_ = pipegrasp::batch_test::coarse_jobs(work_ / "jobs");
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(work_);

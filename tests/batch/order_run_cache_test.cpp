@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cache/memo_store.hpp"
+#include "coarse_jobs.hpp"
 #include "cache_keys.hpp"
 #include "order_context.hpp"
 #include "order_run.hpp"
@@ -21,18 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace pipegrasp;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void replace_once(std::string& text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-}
+using pipegrasp::batch_test::read_file;
+using pipegrasp::batch_test::replace_once;
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
@@ -43,14 +34,7 @@ class OrderRunCache : public ::testing::Test {
                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(work_);
     fs::create_directories(work_ / "jobs" / "a");
-    const fs::path jobs = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-    for (const char* dir : {"robots", "cells"}) fs::copy(jobs / dir, work_ / "jobs" / dir, fs::copy_options::recursive);
-    base_ = read_file(jobs / "pipe1.yaml");
-    replace_once(base_, "robot: robots/", "robot: ../robots/");
-    replace_once(base_, "cell: cells/", "cell: ../cells/");
-    replace_once(base_, "grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 25, phi_step_deg: 15}");
-    replace_once(base_, "optimiser: {algorithm: bees, strategy: str3, seed: 1}",
-                 "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 3}");
+    base_ = pipegrasp::batch_test::coarse_jobs(work_ / "jobs");
     store_ = cache::MemoStore::open(work_ / "c.sqlite");
   }
   void TearDown() override {

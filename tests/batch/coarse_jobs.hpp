@@ -1,0 +1,43 @@
+#pragma once
+// What the batch and cache tests share: file helpers and a scratch jobs/ tree holding the
+// shipped robots and cells and a coarse Pipe1 order (25 mm × 15° grid, 3 BA iterations) whose
+// references work from one directory below jobs/.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace pipegrasp::batch_test {
+
+namespace fs = std::filesystem;
+
+inline std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+/// Copies the shipped robots and cells into `jobs` and returns the coarse Pipe1 order's text.
+inline std::string coarse_jobs(const fs::path& jobs) {
+  const fs::path shipped = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
+  for (const char* dir : {"robots", "cells"}) fs::copy(shipped / dir, jobs / dir, fs::copy_options::recursive);
+  std::string order = read_file(shipped / "pipe1.yaml");
+  replace_once(order, "robot: robots/", "robot: ../robots/");
+  replace_once(order, "cell: cells/", "cell: ../cells/");
+  replace_once(order, "grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 25, phi_step_deg: 15}");
+  replace_once(order, "optimiser: {algorithm: bees, strategy: str3, seed: 1}",
+               "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 3}");
+  return order;
+}
+
+}  // namespace pipegrasp::batch_test
