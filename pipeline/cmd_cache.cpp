@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "core/input_error.hpp"
 #include "order_context.hpp"
+#include "result_json.hpp"
 
 namespace pipegrasp::cli {
 namespace {
@@ -62,15 +63,6 @@ json to_json(const pc::Stats& s) {
 
 void print(const json& j) { std::cout << j.dump(2) << '\n'; }
 
-std::string_view status_name(pipegrasp::evaluate::WaypointStatus status) {
-  switch (status) {
-    case pipegrasp::evaluate::WaypointStatus::ok: return "ok";
-    case pipegrasp::evaluate::WaypointStatus::unreachable: return "unreachable";
-    case pipegrasp::evaluate::WaypointStatus::colliding: return "colliding";
-  }
-  return "?";
-}
-
 // The stored record of one kind under (context, index), decoded by `decode`; null when absent,
 // {"undecodable": bytes} when it is not a record of this version (the run re-evaluates it).
 template <typename Decode>
@@ -106,7 +98,7 @@ json show(pc::MemoStore& store, const CacheOptions& options) {
         doc["deformation_mm"] = e->score.deformation_mm;
         doc["manipulability"] = e->score.manipulability;
         json statuses = json::array();
-        for (ev::WaypointStatus w : e->waypoints) statuses.push_back(status_name(w));
+        for (ev::WaypointStatus w : e->waypoints) statuses.push_back(waypoint_status_name(w));
         doc["waypoints"] = statuses;
         json cut = json::array();
         for (std::size_t i = 0; i < e->cut_segments.size(); ++i) {

@@ -7,20 +7,12 @@
 #include "evaluate/approach.hpp"
 #include "export/program.hpp"
 #include "order_context.hpp"
+#include "result_json.hpp"
 
 namespace pipegrasp::cli {
 namespace {
 
 exporter::Vec3 vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-const char* status_name(evaluate::WaypointStatus status) {
-  switch (status) {
-    case evaluate::WaypointStatus::ok: return "ok";
-    case evaluate::WaypointStatus::unreachable: return "unreachable";
-    case evaluate::WaypointStatus::colliding: return "colliding";
-  }
-  return "ok";
-}
 
 SourceLocation order_location(const evaluate::Problem& problem) { return {problem.order().file.string()}; }
 
@@ -75,7 +67,7 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
   d.evaluations = result.value("evaluations", std::uint64_t{0});
   for (const auto& wp : report.waypoints) {
     exporter::ReportWaypoint w;
-    w.status = status_name(wp.status);
+    w.status = waypoint_status_name(wp.status);
     w.contact = wp.contact;
     w.ik_solutions = wp.ik_solutions;
     w.free_solutions = wp.free_solutions;

@@ -12,15 +12,6 @@ nlohmann::ordered_json matrix(const Eigen::Isometry3d& pose) {
   return rows;
 }
 
-const char* status_name(evaluate::WaypointStatus status) {
-  switch (status) {
-    case evaluate::WaypointStatus::ok: return "ok";
-    case evaluate::WaypointStatus::unreachable: return "unreachable";
-    case evaluate::WaypointStatus::colliding: return "colliding";
-  }
-  return "ok";
-}
-
 nlohmann::ordered_json total_or_null(const evaluate::GraspScore& score) {
   return score.feasible() ? nlohmann::ordered_json(score.total) : nlohmann::ordered_json(nullptr);
 }
@@ -55,7 +46,7 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
   nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
   for (const auto& wp : report.waypoints) {
     nlohmann::ordered_json item;
-    item["status"] = status_name(wp.status);
+    item["status"] = waypoint_status_name(wp.status);
     if (!wp.contact.empty()) item["contact"] = wp.contact;
     item["ik_solutions"] = wp.ik_solutions;
     item["free_solutions"] = wp.free_solutions;
@@ -102,6 +93,15 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
   }
   if (run.exhaustive) doc["exhaustive"] = *run.exhaustive;
   return doc;
+}
+
+const char* waypoint_status_name(evaluate::WaypointStatus status) {
+  switch (status) {
+    case evaluate::WaypointStatus::ok: return "ok";
+    case evaluate::WaypointStatus::unreachable: return "unreachable";
+    case evaluate::WaypointStatus::colliding: return "colliding";
+  }
+  return "ok";
 }
 
 }  // namespace pipegrasp::cli

@@ -34,6 +34,9 @@ struct RunInfo {
   std::optional<nlohmann::ordered_json> exhaustive;
 };
 
+/// "ok", "unreachable" or "colliding", as result.json, the report and `cache show` spell them.
+const char* waypoint_status_name(evaluate::WaypointStatus status);
+
 /// The result document for grasp `g` of `problem`, with `report` its detailed evaluation.
 nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame::GridGrasp& g,
                                    const evaluate::GraspReport& report, const RunInfo& run);

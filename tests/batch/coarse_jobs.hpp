@@ -1,25 +1,20 @@
 #pragma once
-// What the batch and cache tests share: file helpers and a scratch jobs/ tree holding the
+// What the batch and cache tests share: a scratch jobs/ tree holding the
 // shipped robots and cells and a coarse Pipe1 order (25 mm × 15° grid, 3 BA iterations) whose
 // references work from one directory below jobs/.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli/cli_support.hpp"
 
 namespace pipegrasp::batch_test {
 
 namespace fs = std::filesystem;
 
-inline std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using cli_test::read_file;
 
 inline void replace_once(std::string& text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
@@ -29,9 +24,8 @@ inline void replace_once(std::string& text, const std::string& from, const std::
 
 /// Copies the shipped robots and cells into `jobs` and returns the coarse Pipe1 order's text.
 inline std::string coarse_jobs(const fs::path& jobs) {
-  const fs::path shipped = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
-  for (const char* dir : {"robots", "cells"}) fs::copy(shipped / dir, jobs / dir, fs::copy_options::recursive);
-  std::string order = read_file(shipped / "pipe1.yaml");
+  cli_test::copy_robots_and_cells(jobs);
+  std::string order = read_file(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "pipe1.yaml");
   replace_once(order, "robot: robots/", "robot: ../robots/");
   replace_once(order, "cell: cells/", "cell: ../cells/");
   replace_once(order, "grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 25, phi_step_deg: 15}");
