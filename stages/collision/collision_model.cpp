@@ -15,6 +15,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "core/input_error.hpp"
@@ -44,12 +45,19 @@ struct CollisionModel::Impl {
   std::vector<std::uint8_t> rigid_pair;
   /// Body–obstacle pairs the cell does not allow, bodies × obstacles in check order.
   std::vector<std::pair<int, int>> obstacle_pairs;
+  /// Per pair, obstacle pairs first: the body whose motion the sweep bounds and the first joint
+  /// that moves it relative to the other side (0 against obstacles; relative to a body on the
+  /// link of joint i, i + 1).
+  std::vector<int> pair_moving, pair_from;
   /// lever_m[b][j]: a bound on the distance of any point of body b's inflated twin from the
   /// axis of joint j, over all configurations (0 for joints after the body's own). Pipe
   /// bodies get theirs per grasp (CollisionWorkspace::attach_pipe).
   std::vector<std::array<double, kinematics::kDof>> lever_m;
   /// Each joint's axis (a point on it and its direction) at the zero configuration, world.
   std::array<Eigen::Vector3d, kinematics::kDof> axis_point{}, axis_direction{};
+  /// The same axis in the frame of the link it turns (axis_link), whose origin lies on it.
+  std::array<int, kinematics::kDof> axis_link{};
+  std::array<Eigen::Vector3d, kinematics::kDof> axis_local{};
   Eigen::Isometry3d flange_T_world_at_zero = Eigen::Isometry3d::Identity();
 
   /// lever_m of a sphere (centre at the zero configuration, world; radius) carried by joint
@@ -145,12 +153,44 @@ bool boxes_overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
   return a.min_.x() <= b.max_.x() && b.min_.x() <= a.max_.x() && a.min_.y() <= b.max_.y() &&
          b.min_.y() <= a.max_.y() && a.min_.z() <= b.max_.z() && b.min_.z() <= a.max_.z();
 }
-// Distance between two boxes (0 when they overlap): a lower bound on their contents' distance.
-double box_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
-  const Eigen::Vector3d separation =
-      (a.min_ - b.max_).cwiseMax(b.min_ - a.max_).cwiseMax(Eigen::Vector3d::Zero());
-  return separation.norm();
+// The segment p–q and radius r of a swept sphere that holds the shape: a capsule itself, a
+// cylinder's capsule of the same axis, length and radius, a sphere's centre. False for others.
+bool swept_sphere(const fcl::CollisionGeometryd& geometry, const fcl::Transform3d& pose, Eigen::Vector3d& p,
+                  Eigen::Vector3d& q, double& r) {
+  double half_length = 0;
+  switch (geometry.getNodeType()) {
+    case fcl::GEOM_CAPSULE: {
+      const auto& capsule = static_cast<const fcl::Capsuled&>(geometry);
+      half_length = capsule.lz / 2;
+      r = capsule.radius;
+      break;
+    }
+    case fcl::GEOM_CYLINDER: {
+      const auto& cylinder = static_cast<const fcl::Cylinderd&>(geometry);
+      half_length = cylinder.lz / 2;
+      r = cylinder.radius;
+      break;
+    }
+    case fcl::GEOM_SPHERE: r = static_cast<const fcl::Sphered&>(geometry).radius; break;
+    default: return false;
+  }
+  const Eigen::Vector3d half = pose.linear().col(2) * half_length;
+  p = pose.translation() - half;
+  q = pose.translation() + half;
+  return true;
 }
+
+// Squared distance between two boxes (0 when they overlap).
+inline double box_gap_squared(const fcl::AABBd& a, const fcl::AABBd& b) {
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double separation = std::max(a.min_[i] - b.max_[i], b.min_[i] - a.max_[i]);
+    if (separation > 0) sum += separation * separation;
+  }
+  return sum;
+}
+// Distance between two boxes (0 when they overlap): a lower bound on their contents' distance.
+inline double box_gap(const fcl::AABBd& a, const fcl::AABBd& b) { return std::sqrt(box_gap_squared(a, b)); }
 
 BodyShape shape_of(const kinematics::CollisionPrimitive& p, double d) {
   BodyShape shape;
@@ -285,6 +325,16 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
       }
     }
   }
+  for (const auto& [body, obstacle] : impl->obstacle_pairs) {
+    impl->pair_moving.push_back(body);
+    impl->pair_from.push_back(0);
+  }
+  for (const auto& [a, b] : impl->body_pairs) {
+    const int joint_a = impl->bodies[static_cast<std::size_t>(a)].joint;
+    const int joint_b = impl->bodies[static_cast<std::size_t>(b)].joint;
+    impl->pair_moving.push_back(joint_a <= joint_b ? b : a);
+    impl->pair_from.push_back(std::min(joint_a, joint_b) + 1);
+  }
   // Lever arms, measured at the zero configuration. Joint j's axis is fixed in the links on
   // both sides of it and passes through the origin o_j of its child link's frame. So the
   // distance of o_{j+1} from axis j, of o_{m+1} from o_m, and of a point of a link from the
@@ -302,6 +352,9 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
         seen[static_cast<std::size_t>(j)] = true;
         impl->axis_point[static_cast<std::size_t>(j)] = poses[l].translation();
         impl->axis_direction[static_cast<std::size_t>(j)] = jacobian.block<3, 1>(3, j).normalized();
+        impl->axis_link[static_cast<std::size_t>(j)] = static_cast<int>(l);
+        impl->axis_local[static_cast<std::size_t>(j)] =
+            poses[l].linear().transpose() * impl->axis_direction[static_cast<std::size_t>(j)];
       }
     }
     impl->flange_T_world_at_zero = poses.back().inverse();
@@ -366,7 +419,17 @@ struct CollisionWorkspace::State {
   // joint j on.
   std::vector<std::array<double, kinematics::kDof>> lever_m;
   std::vector<std::vector<int>> due_at;
+  std::vector<int> middle_lo, middle_hi;
   std::vector<std::array<double, kinematics::kDof + 1>> speed_from;
+  // Per body, from joint j on: Σ_{i ≥ j} |q1_i − q0_i| · speed_from[b][i + 1] (how fast the
+  // lever arms can grow), and Σ_{i ≥ j} |q1_i − q0_i| · (the lever arms at the placed state).
+  std::vector<std::array<double, kinematics::kDof + 1>> growth_from, near_speed_from;
+  std::vector<std::uint8_t> near_ready;
+  // The joint axes at the placed state, world (axes_ready once computed).
+  std::array<Eigen::Vector3d, kinematics::kDof> axis_origin{}, axis_world{};
+  bool axes_ready = false;
+  std::vector<double> reach_m;
+  kinematics::Joints step_abs{};
 
   // Scratch for the broadphase callback.
   int current_body = 0;
@@ -375,7 +438,14 @@ struct CollisionWorkspace::State {
   bool collided = false;
 
   explicit State(const CollisionModel::Impl& m)
-      : model(&m), link_poses(m.robot.links().size()), lever_m(m.lever_m), speed_from(m.bodies.size()) {
+      : model(&m),
+        link_poses(m.robot.links().size()),
+        lever_m(m.lever_m),
+        speed_from(m.bodies.size()),
+        growth_from(m.bodies.size()),
+        near_speed_from(m.bodies.size()),
+        near_ready(m.bodies.size(), 0),
+        reach_m(m.bodies.size(), 0) {
     exact.reserve(m.shapes.size());
     inflated.reserve(m.shapes.size());
     inflated_boxes.resize(m.shapes.size());
@@ -403,6 +473,8 @@ struct CollisionWorkspace::State {
     model->robot.link_poses(q, link_poses);
     pipe_pose = link_poses.back() * model->robot.flange_T_tcp() * tcp_T_pipe;
     std::fill(placed.begin(), placed.end(), 0);
+    std::fill(near_ready.begin(), near_ready.end(), 0);
+    axes_ready = false;
   }
 
   const fcl::AABBd& box(std::size_t b) {
@@ -424,6 +496,37 @@ struct CollisionWorkspace::State {
     for (std::size_t b = 0; b < model->bodies.size(); ++b) {
       if (body_active(b)) box(b);
     }
+  }
+
+  // near_speed_from of body b at the placed state (box(b) first): its bounding sphere's
+  // distance from each joint axis there instead of the bound over every configuration.
+  const std::array<double, kinematics::kDof + 1>& near_speed(std::size_t b) {
+    if (!near_ready[b]) {
+      near_ready[b] = 1;
+      if (!axes_ready) {
+        axes_ready = true;
+        for (std::size_t j = 0; j < kinematics::kDof; ++j) {
+          const Eigen::Isometry3d& frame = link_poses[static_cast<std::size_t>(model->axis_link[j])];
+          axis_origin[j] = frame.translation();
+          axis_world[j] = frame.linear() * model->axis_local[j];
+        }
+      }
+      const BodyShape& shape = model->shapes[b];
+      const Eigen::Vector3d centre = world[b] * shape.inflated->aabb_center;
+      const int own = model->bodies[b].joint;
+      auto& near = near_speed_from[b];
+      near[kinematics::kDof] = 0;
+      for (int j = kinematics::kDof - 1; j >= 0; --j) {
+        const auto uj = static_cast<std::size_t>(j);
+        double lever = 0;
+        if (j <= own) {
+          const Eigen::Vector3d r = centre - axis_origin[uj];
+          lever = (r - r.dot(axis_world[uj]) * axis_world[uj]).norm() + shape.inflated->aabb_radius;
+        }
+        near[uj] = near[uj + 1] + step_abs[uj] * lever;
+      }
+    }
+    return near_speed_from[b];
   }
 
   const fcl::OBBd* obb(std::size_t b) {
@@ -529,6 +632,19 @@ struct CollisionWorkspace::State {
   // it is positive the pair passes the narrow phase, whichever way the margin is tested.
   double clearance(std::size_t b, const fcl::CollisionObjectd& other, double margin_m) {
     sync(b);
+    // Between capsules, cylinders and spheres the distance of their swept spheres is a lower
+    // bound in closed form; the GJK distance query only where that one leaves no clearance.
+    Eigen::Vector3d p1, q1, p2, q2;
+    double r1 = 0, r2 = 0;
+    if (swept_sphere(*model->shapes[b].exact, exact[b].getTransform(), p1, q1, r1) &&
+        swept_sphere(*other.collisionGeometry(), other.getTransform(), p2, q2, r2)) {
+      constexpr double kRoundoff_m = 1e-9;
+      double s = 0, t = 0;
+      Eigen::Vector3d c1, c2;
+      const double bound = std::sqrt(fcl::detail::closestPtSegmentSegment(p1, q1, p2, q2, &s, &t, &c1, &c2)) -
+                           r1 - r2 - margin_m - kRoundoff_m;
+      if (bound > 0) return bound;
+    }
     constexpr double kDistanceTolerance_m = 1e-5;
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
@@ -632,27 +748,50 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   // Certified sweep. Along q(t) = q0 + t·(q1 − q0) a point of body b moves, relative to a
   // body on the link of joint i (or to the world, i = −1), at most
   //   speed_from[b][i + 1] = Σ_{j > i} |q1_j − q0_j| · lever_m[b][j]
-  // per unit of t (each joint turns the point about its axis, at most lever_m away). So a pair
-  // whose inflated boxes are g apart at state k stays apart, and passes, for every state
-  // within g·steps/speed of k. Each pair is evaluated only at the states where its last
-  // clearance runs out; the others pass without FK or narrow phase. Every interior state
-  // k/steps, 0 < k < steps, gets the same answer as configuration_free would give it. The
-  // contact reported is configuration_free's at the middle state (steps ≥ 4) when that one
+  // per unit of t: each joint turns the point about its axis, at most lever_m away. Tighter,
+  // from a placed state k: the point's distance r_j from axis j changes only through the
+  // joints after j, so by at most |t − t_k|·speed_from[b][j + 1], and over a span τ on either
+  // side of k the point moves at most
+  //   near·τ + growth·τ²/2,  near = Σ_{j > i} |q1_j − q0_j|·r_j(t_k),
+  //   growth = Σ_{j > i} |q1_j − q0_j|·speed_from[b][j + 1].
+  // So a pair whose inflated boxes are g apart at state k stays apart, and passes, over every
+  // state where either bound stays below g. Each pair is evaluated only at the states where
+  // its last clearance runs out; the others pass without FK or narrow phase. Every interior
+  // state k/steps, 0 < k < steps, gets the same answer as configuration_free would give it.
+  // The contact reported is configuration_free's at the middle state (steps ≥ 4) when that one
   // fails, else the first failing state's first failing pair in configuration_free's order.
+  for (std::size_t j = 0; j < kDof; ++j) s.step_abs[j] = std::fabs(step[j]);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     auto& speed = s.speed_from[b];
+    auto& growth = s.growth_from[b];
     speed[kDof] = 0;
+    growth[kDof] = 0;
     for (int j = kDof - 1; j >= 0; --j) {
-      speed[static_cast<std::size_t>(j)] =
-          speed[static_cast<std::size_t>(j + 1)] + std::fabs(step[static_cast<std::size_t>(j)]) * s.lever_m[b][static_cast<std::size_t>(j)];
+      const auto uj = static_cast<std::size_t>(j);
+      speed[uj] = speed[uj + 1] + s.step_abs[uj] * s.lever_m[b][uj];
+      growth[uj] = growth[uj + 1] + s.step_abs[uj] * speed[uj + 1];
     }
   }
-  // States a pair with clearance `gap_m` and relative speed `speed` certifies after this one.
-  auto certified_states = [steps](double gap_m, double speed) {
+  const std::size_t obstacle_pairs = m.obstacle_pairs.size();
+  const std::size_t pair_count = obstacle_pairs + m.body_pairs.size();
+  // States pair p, placed with clearance `gap_m`, certifies on either side of the placed
+  // state, up to `horizon` (the states left to certify).
+  auto certified_states = [&](std::size_t p, double gap_m, int horizon) {
     constexpr double kRoundoff_m = 1e-9;
-    if (speed <= 0) return steps;
-    const double states = std::ceil((gap_m - kRoundoff_m) * steps / speed) - 1;
-    return states <= 0 ? 0 : static_cast<int>(std::min<double>(states, steps));
+    const double gap = gap_m - kRoundoff_m;
+    if (gap <= 0) return 0;
+    const auto moving = static_cast<std::size_t>(m.pair_moving[p]);
+    const auto from = static_cast<std::size_t>(m.pair_from[p]);
+    const double far = s.speed_from[moving][from];
+    const double reach = static_cast<double>(horizon) / steps;
+    if (far * reach < gap) return horizon;
+    const double near = s.near_speed(moving)[from];
+    const double growth = s.growth_from[moving][from];
+    if ((near + growth * reach / 2) * reach < gap) return horizon;
+    // The larger span of the two bounds; near·τ + growth·τ²/2 = gap solved stably.
+    const double span = std::max(gap / far, 2 * gap / (near + std::sqrt(near * near + 2 * growth * gap)));
+    const double states = std::ceil(span * steps) - 1;
+    return states <= 0 ? 0 : static_cast<int>(std::min<double>(states, horizon));
   };
   s.phase = phase;
   s.collided = false;
@@ -661,23 +800,28 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   auto& bucket = s.due_at;
   if (bucket.size() < static_cast<std::size_t>(steps) + 1) bucket.resize(static_cast<std::size_t>(steps) + 1);
   for (auto& pairs : bucket) pairs.clear();
-  const std::size_t obstacle_pairs = m.obstacle_pairs.size();
-  const std::size_t pair_count = obstacle_pairs + m.body_pairs.size();
-  if (steps > 1) {
-    for (std::size_t p = 0; p < pair_count; ++p) bucket[1].push_back(static_cast<int>(p));
-  }
-  auto reschedule = [&](int p, int k, double gap_m, double speed) {
-    const int due = k + 1 + certified_states(gap_m, speed);
+  // The states around the middle that its box gaps certify per pair (empty: lo > hi).
+  auto& middle_lo = s.middle_lo;
+  auto& middle_hi = s.middle_hi;
+  middle_lo.assign(pair_count, 1);
+  middle_hi.assign(pair_count, 0);
+  auto reschedule = [&](int p, int k, double gap_m) {
+    int due = k + 1 + certified_states(static_cast<std::size_t>(p), gap_m, steps - 1 - k);
+    const auto up = static_cast<std::size_t>(p);
+    if (due >= middle_lo[up] && due <= middle_hi[up]) due = middle_hi[up] + 1;
     if (due < steps) bucket[static_cast<std::size_t>(due)].push_back(p);
   };
   int evaluated = 0;
   kinematics::Joints q;
-  // The middle state first, in full: a collision between two free end states lies away from
-  // both more often than not, and a sweep would reach it only after half the segment — the
-  // IK graph's cut segments, where every motion collides, cost tens of such sweeps.
   if (steps >= 4) {
+    // The middle state first, in full: a collision between two free end states lies away from
+    // both more often than not, and a sweep would reach it only after half the segment — the
+    // IK graph's cut segments, where every motion collides, cost tens of such sweeps. Its box
+    // gaps then certify most pairs over the whole segment, or over a span around the middle,
+    // before any other state is placed.
     ++evaluated;
-    const double t = static_cast<double>(steps / 2) / steps;
+    const int middle = steps / 2;
+    const double t = static_cast<double>(middle) / steps;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
     s.place(q);
     if (!s.check(phase, contact)) {
@@ -685,6 +829,45 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
       return false;
     }
     s.collided = false;
+    const int horizon = std::max(middle - 1, steps - 1 - middle);
+    // How far each body may move from its middle pose, either way, over the whole segment:
+    // an obstacle whose box is farther from the body's box passes every state at once.
+    auto& reach = s.reach_m;
+    for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+      if (!s.body_active(b)) continue;
+      const double tau = static_cast<double>(horizon) / steps;
+      const double far = s.speed_from[b][0] * tau;
+      const double near = (s.near_speed(b)[0] + s.growth_from[b][0] * tau / 2) * tau;
+      reach[b] = std::min(far, near) + 1e-9;
+    }
+    for (std::size_t p = 0; p < pair_count; ++p) {
+      double gap_m = 0;
+      if (p < obstacle_pairs) {
+        const auto [body, obstacle] = m.obstacle_pairs[p];
+        bool with_margin = true;
+        if (!s.body_active(static_cast<std::size_t>(body)) || s.obstacle_pair_exempt(body, obstacle, with_margin)) {
+          continue;  // exempt for the whole segment
+        }
+        const double gap_squared = box_gap_squared(s.inflated_boxes[static_cast<std::size_t>(body)],
+                                                   m.obstacle_boxes[static_cast<std::size_t>(obstacle)]);
+        const double body_reach = reach[static_cast<std::size_t>(body)];
+        if (gap_squared > body_reach * body_reach) continue;
+        gap_m = std::sqrt(gap_squared);
+      } else {
+        const std::size_t pair = p - obstacle_pairs;
+        if (s.rigid_clear[pair]) continue;  // check() settled it for every configuration
+        const auto [a, b] = m.body_pairs[pair];
+        if (s.body_pair_exempt(a, b)) continue;
+        gap_m = box_gap(s.inflated_boxes[static_cast<std::size_t>(a)], s.inflated_boxes[static_cast<std::size_t>(b)]);
+      }
+      const int span = certified_states(p, gap_m, horizon);
+      if (middle - span <= 1 && middle + span >= steps - 1) continue;
+      middle_lo[p] = middle - span;
+      middle_hi[p] = middle + span;
+      bucket[static_cast<std::size_t>(middle - span > 1 ? 1 : middle + span + 1)].push_back(static_cast<int>(p));
+    }
+  } else if (steps > 1) {
+    for (std::size_t p = 0; p < pair_count; ++p) bucket[1].push_back(static_cast<int>(p));
   }
   for (int k = 1; k < steps; ++k) {
     auto& due = bucket[static_cast<std::size_t>(k)];
@@ -712,7 +895,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         } else {
           gap_m = box_gap(box, other);
         }
-        reschedule(p, k, gap_m, s.speed_from[static_cast<std::size_t>(body)][0]);
+        reschedule(p, k, gap_m);
         continue;
       }
       const std::size_t pair = static_cast<std::size_t>(p) - obstacle_pairs;
@@ -732,11 +915,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         s.rigid_clear[pair] = 1;
         continue;
       }
-      // Relative to the body nearer the base only the joints between the two move.
-      const int joint_a = m.bodies[ua].joint, joint_b = m.bodies[ub].joint;
-      reschedule(p, k, gap_m,
-                 joint_a <= joint_b ? s.speed_from[ub][static_cast<std::size_t>(joint_a + 1)]
-                                    : s.speed_from[ua][static_cast<std::size_t>(joint_b + 1)]);
+      reschedule(p, k, gap_m);
     }
     if (s.collided) {
       if (contact) *contact = s.found;
