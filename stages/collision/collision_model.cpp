@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -15,9 +16,9 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "collision/closed_form.hpp"
 #include "core/input_error.hpp"
 
 namespace pipegrasp::collision {
@@ -153,33 +154,6 @@ bool boxes_overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
   return a.min_.x() <= b.max_.x() && b.min_.x() <= a.max_.x() && a.min_.y() <= b.max_.y() &&
          b.min_.y() <= a.max_.y() && a.min_.z() <= b.max_.z() && b.min_.z() <= a.max_.z();
 }
-// The segment p–q and radius r of a swept sphere that holds the shape: a capsule itself, a
-// cylinder's capsule of the same axis, length and radius, a sphere's centre. False for others.
-bool swept_sphere(const fcl::CollisionGeometryd& geometry, const fcl::Transform3d& pose, Eigen::Vector3d& p,
-                  Eigen::Vector3d& q, double& r) {
-  double half_length = 0;
-  switch (geometry.getNodeType()) {
-    case fcl::GEOM_CAPSULE: {
-      const auto& capsule = static_cast<const fcl::Capsuled&>(geometry);
-      half_length = capsule.lz / 2;
-      r = capsule.radius;
-      break;
-    }
-    case fcl::GEOM_CYLINDER: {
-      const auto& cylinder = static_cast<const fcl::Cylinderd&>(geometry);
-      half_length = cylinder.lz / 2;
-      r = cylinder.radius;
-      break;
-    }
-    case fcl::GEOM_SPHERE: r = static_cast<const fcl::Sphered&>(geometry).radius; break;
-    default: return false;
-  }
-  const Eigen::Vector3d half = pose.linear().col(2) * half_length;
-  p = pose.translation() - half;
-  q = pose.translation() + half;
-  return true;
-}
-
 // Squared distance between two boxes (0 when they overlap).
 inline double box_gap_squared(const fcl::AABBd& a, const fcl::AABBd& b) {
   double sum = 0;
@@ -631,20 +605,13 @@ struct CollisionWorkspace::State {
   // tolerance for the distance query's accuracy; 0 when that is not clearly positive. Where
   // it is positive the pair passes the narrow phase, whichever way the margin is tested.
   double clearance(std::size_t b, const fcl::CollisionObjectd& other, double margin_m) {
+    // In closed form where the shapes allow (closed_form.hpp); GJK only where that bound is
+    // not clearly positive.
+    constexpr double kRoundoff_m = 1e-9;
+    const std::optional<double> bound =
+        distance_lower_bound(*model->shapes[b].exact, world[b], *other.collisionGeometry(), other.getTransform());
+    if (bound && *bound - margin_m - kRoundoff_m > 0) return *bound - margin_m - kRoundoff_m;
     sync(b);
-    // Between capsules, cylinders and spheres the distance of their swept spheres is a lower
-    // bound in closed form; the GJK distance query only where that one leaves no clearance.
-    Eigen::Vector3d p1, q1, p2, q2;
-    double r1 = 0, r2 = 0;
-    if (swept_sphere(*model->shapes[b].exact, exact[b].getTransform(), p1, q1, r1) &&
-        swept_sphere(*other.collisionGeometry(), other.getTransform(), p2, q2, r2)) {
-      constexpr double kRoundoff_m = 1e-9;
-      double s = 0, t = 0;
-      Eigen::Vector3d c1, c2;
-      const double bound = std::sqrt(fcl::detail::closestPtSegmentSegment(p1, q1, p2, q2, &s, &t, &c1, &c2)) -
-                           r1 - r2 - margin_m - kRoundoff_m;
-      if (bound > 0) return bound;
-    }
     constexpr double kDistanceTolerance_m = 1e-5;
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
@@ -806,8 +773,8 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   middle_lo.assign(pair_count, 1);
   middle_hi.assign(pair_count, 0);
   auto reschedule = [&](int p, int k, double gap_m) {
-    int due = k + 1 + certified_states(static_cast<std::size_t>(p), gap_m, steps - 1 - k);
     const auto up = static_cast<std::size_t>(p);
+    int due = k + 1 + certified_states(up, gap_m, steps - 1 - k);
     if (due >= middle_lo[up] && due <= middle_hi[up]) due = middle_hi[up] + 1;
     if (due < steps) bucket[static_cast<std::size_t>(due)].push_back(p);
   };
@@ -887,15 +854,14 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         }
         const fcl::AABBd& box = s.box(static_cast<std::size_t>(body));
         const fcl::AABBd& other = m.obstacle_boxes[static_cast<std::size_t>(obstacle)];
-        double gap_m = 0;
         if (boxes_overlap(box, other)) {
-          gap_m = s.clearance(static_cast<std::size_t>(body), *m.obstacle_objects[static_cast<std::size_t>(obstacle)],
-                              with_margin ? m.settings.safety_distance_m : 0.0);
+          const double gap_m = s.clearance(static_cast<std::size_t>(body), *m.obstacle_objects[static_cast<std::size_t>(obstacle)],
+                                           with_margin ? m.settings.safety_distance_m : 0.0);
           if (gap_m <= 0 && s.obstacle_pair_fails(body, obstacle)) break;
+          reschedule(p, k, gap_m);
         } else {
-          gap_m = box_gap(box, other);
+          reschedule(p, k, box_gap(box, other));
         }
-        reschedule(p, k, gap_m);
         continue;
       }
       const std::size_t pair = static_cast<std::size_t>(p) - obstacle_pairs;
