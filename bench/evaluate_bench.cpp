@@ -4,10 +4,14 @@
 // orders by. The grasps are those of a coarse grid (10 mm, 10°) over the whole pipe, sorted
 // into feasible and infeasible once at start-up; each iteration evaluates the next one in turn,
 // so the time is a mean over the pipe. Evaluations are cold except for the O2 memo, which the
-// start-up scan fills (it is memoised per position in every real run too).
+// start-up scan fills (it is memoised per position in every real run too). Besides the mean
+// (Time), median_us and p90_us are the median and 90th percentile of single evaluations.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <map>
+#include <vector>
 #include <memory>
 
 #include "evaluate/evaluator.hpp"
@@ -59,9 +63,20 @@ void run(benchmark::State& state, const std::string& pipe, bool feasible) {
   Setup& s = setup(pipe);
   const auto& grasps = feasible ? s.feasible : s.infeasible;
   std::size_t next = 0;
+  // The mean hides a skewed spread (a few grasps cost many failed edges): the typical grasp is
+  // the median of single evaluations.
+  std::vector<double> seconds;
+  seconds.reserve(static_cast<std::size_t>(state.max_iterations));
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(evaluate::evaluate(*s.problem, *s.workspace, grasps[next]));
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     next = (next + 1) % grasps.size();
+  }
+  std::sort(seconds.begin(), seconds.end());
+  if (!seconds.empty()) {
+    state.counters["median_us"] = seconds[seconds.size() / 2] * 1e6;
+    state.counters["p90_us"] = seconds[seconds.size() * 9 / 10] * 1e6;
   }
   state.counters["grasps"] = static_cast<double>(grasps.size());
   state.counters["waypoints"] = static_cast<double>(s.problem->waypoint_count());
