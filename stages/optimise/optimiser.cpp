@@ -49,12 +49,7 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
     for (std::size_t i = 0; i < batch_.size(); ++i) {
       const std::uint64_t index = grid_.index_of(batch_[i]);
       memo_.emplace(index, batch_scores_[i]);
-      if (!have_best_ || ranks_before(batch_scores_[i], index, best_score_, best_index_)) {
-        have_best_ = true;
-        best_ = batch_[i];
-        best_index_ = index;
-        best_score_ = batch_scores_[i];
-      }
+      best_.offer(batch_[i], index, batch_scores_[i]);
     }
   }
 
@@ -62,11 +57,8 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
   scores.reserve(candidates.size());
   for (std::uint64_t index : indices) scores.push_back(memo_.at(index));
 
-  if (settings_.target_cost && have_best_ && reaches_target(best_score_, *settings_.target_cost)) {
-    reached_target_ = true;
-  }
-  trace_.push_back(TraceEntry{iteration_, memo_.size(), generated_, best_score_.total,
-                              best_score_.constraint_cost, best_});
+  if (best_.reaches(settings_.target_cost)) reached_target_ = true;
+  trace_.push_back(best_.trace_entry(iteration_, memo_.size(), generated_));
   return scores;
 }
 
@@ -75,15 +67,7 @@ bool Run::done() const noexcept {
 }
 
 OptimiserResult Run::result() && {
-  OptimiserResult r;
-  r.best = best_;
-  r.score = best_score_;
-  r.iterations = iteration_;
-  r.evaluations = memo_.size();
-  r.generated = generated_;
-  r.reached_target = reached_target_;
-  r.trace = std::move(trace_);
-  return r;
+  return best_.result(iteration_, memo_.size(), generated_, reached_target_, std::move(trace_));
 }
 
 }  // namespace detail

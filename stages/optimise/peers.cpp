@@ -56,13 +56,8 @@ class PeerRun {
       evaluate::GraspScore score;
       evaluate_(std::span<const frame::GridGrasp>(&grasp, 1), std::span<evaluate::GraspScore>(&score, 1));
       it = memo_.emplace(index, score).first;
-      if (!have_best_ || detail::ranks_before(score, index, best_score_, best_index_)) {
-        have_best_ = true;
-        best_ = grasp;
-        best_index_ = index;
-        best_score_ = score;
-      }
-      if (settings_.target_cost && reaches_target(best_score_, *settings_.target_cost)) reached_target_ = true;
+      best_.offer(grasp, index, score);
+      if (best_.reaches(settings_.target_cost)) reached_target_ = true;
     }
     if (calls_ == generation_end_) {
       record_generation();
@@ -73,21 +68,13 @@ class PeerRun {
 
   OptimiserResult result() && {
     if (trace_.empty() || trace_.back().generated != calls_) record_generation();
-    OptimiserResult r;
-    r.best = best_;
-    r.score = best_score_;
-    r.iterations = static_cast<int>(trace_.size());
-    r.evaluations = memo_.size();
-    r.generated = calls_;
-    r.reached_target = reached_target_;
-    r.trace = std::move(trace_);
-    return r;
+    const int iterations = static_cast<int>(trace_.size());
+    return best_.result(iterations, memo_.size(), calls_, reached_target_, std::move(trace_));
   }
 
  private:
   void record_generation() {
-    trace_.push_back(TraceEntry{static_cast<int>(trace_.size()) + 1, memo_.size(), calls_, best_score_.total,
-                                best_score_.constraint_cost, best_});
+    trace_.push_back(best_.trace_entry(static_cast<int>(trace_.size()) + 1, memo_.size(), calls_));
   }
 
   const frame::PipeFrame& frame_;
@@ -98,11 +85,8 @@ class PeerRun {
   std::uint64_t generation_end_;  ///< fitness calls at which the current generation ends
   std::unordered_map<std::uint64_t, evaluate::GraspScore> memo_;
   std::uint64_t calls_ = 0;
-  bool have_best_ = false;
   bool reached_target_ = false;
-  frame::GridGrasp best_;
-  std::uint64_t best_index_ = 0;
-  evaluate::GraspScore best_score_;
+  detail::BestGrasp best_;
   std::vector<TraceEntry> trace_;
 };
 

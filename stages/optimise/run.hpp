@@ -3,6 +3,7 @@
 // index, the one batch per iteration, the best grasp so far, the trace and the stopping rule.
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -17,6 +18,44 @@ inline bool ranks_before(const evaluate::GraspScore& a, std::uint64_t a_index,
   if (evaluate::better(b, a)) return false;
   return a_index < b_index;
 }
+
+/// The best grasp evaluated so far in a run, by ranks_before.
+class BestGrasp {
+ public:
+  /// Keeps `grasp` when it ranks before the best so far (or is the first).
+  void offer(const frame::GridGrasp& grasp, std::uint64_t index, const evaluate::GraspScore& score) noexcept {
+    if (have_ && !ranks_before(score, index, score_, index_)) return;
+    have_ = true;
+    grasp_ = grasp;
+    index_ = index;
+    score_ = score;
+  }
+  bool reaches(const std::optional<double>& target_cost) const noexcept {
+    return have_ && target_cost && reaches_target(score_, *target_cost);
+  }
+  TraceEntry trace_entry(int iteration, std::uint64_t evaluations, std::uint64_t generated) const noexcept {
+    return TraceEntry{iteration, evaluations, generated, score_.total, score_.constraint_cost, grasp_};
+  }
+  /// The result's best, score and the run's counts.
+  OptimiserResult result(int iterations, std::uint64_t evaluations, std::uint64_t generated, bool reached_target,
+                         std::vector<TraceEntry> trace) const {
+    OptimiserResult r;
+    r.best = grasp_;
+    r.score = score_;
+    r.iterations = iterations;
+    r.evaluations = evaluations;
+    r.generated = generated;
+    r.reached_target = reached_target;
+    r.trace = std::move(trace);
+    return r;
+  }
+
+ private:
+  bool have_ = false;
+  frame::GridGrasp grasp_;
+  std::uint64_t index_ = 0;
+  evaluate::GraspScore score_;
+};
 
 class Run {
  public:
@@ -43,11 +82,8 @@ class Run {
   std::unordered_map<std::uint64_t, evaluate::GraspScore> memo_;
   int iteration_ = 0;
   std::uint64_t generated_ = 0;
-  bool have_best_ = false;
   bool reached_target_ = false;
-  frame::GridGrasp best_;
-  std::uint64_t best_index_ = 0;
-  evaluate::GraspScore best_score_;
+  BestGrasp best_;
   std::vector<TraceEntry> trace_;
   // Scratch reused between iterations.
   std::vector<frame::GridGrasp> batch_;
