@@ -785,16 +785,19 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     // both more often than not, and a sweep would reach it only after half the segment — the
     // IK graph's cut segments, where every motion collides, cost tens of such sweeps. Its box
     // gaps then certify most pairs over the whole segment, or over a span around the middle,
-    // before any other state is placed.
+    // before any other state is placed. Pairs whose boxes overlap get their narrow phase in
+    // the same pass, in configuration_free's order (through the tree in large cells).
     ++evaluated;
     const int middle = steps / 2;
     const double t = static_cast<double>(middle) / steps;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
     s.place(q);
-    if (!s.check(phase, contact)) {
+    auto middle_fails = [&] {
+      if (contact) *contact = s.found;
       if (states_checked) *states_checked = evaluated;
       return false;
-    }
+    };
+    if (m.use_tree && !s.check(phase, nullptr)) return middle_fails();
     s.collided = false;
     const int horizon = std::max(middle - 1, steps - 1 - middle);
     // How far each body may move from its middle pose, either way, over the whole segment:
@@ -817,15 +820,21 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         }
         const double gap_squared = box_gap_squared(s.inflated_boxes[static_cast<std::size_t>(body)],
                                                    m.obstacle_boxes[static_cast<std::size_t>(obstacle)]);
+        if (gap_squared == 0 && !m.use_tree && s.obstacle_pair_fails(body, obstacle)) return middle_fails();
         const double body_reach = reach[static_cast<std::size_t>(body)];
         if (gap_squared > body_reach * body_reach) continue;
         gap_m = std::sqrt(gap_squared);
       } else {
         const std::size_t pair = p - obstacle_pairs;
-        if (s.rigid_clear[pair]) continue;  // check() settled it for every configuration
+        if (s.rigid_clear[pair]) continue;  // settled for every configuration
         const auto [a, b] = m.body_pairs[pair];
         if (s.body_pair_exempt(a, b)) continue;
         gap_m = box_gap(s.inflated_boxes[static_cast<std::size_t>(a)], s.inflated_boxes[static_cast<std::size_t>(b)]);
+        if (gap_m == 0 && !m.use_tree && s.body_pair_fails(a, b)) return middle_fails();
+        if (m.rigid_pair[pair]) {
+          s.rigid_clear[pair] = 1;
+          continue;
+        }
       }
       const int span = certified_states(p, gap_m, horizon);
       if (middle - span <= 1 && middle + span >= steps - 1) continue;
