@@ -384,7 +384,7 @@ struct CollisionWorkspace::State {
   // Rigid pairs found clear since the pipe was attached: clear in every configuration.
   std::vector<std::uint8_t> rigid_clear;
   Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d tcp_T_pipe = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d flange_T_pipe = Eigen::Isometry3d::Identity();
   int grasped_section = -1;
   bool pipe_attached = false;
 
@@ -445,7 +445,7 @@ struct CollisionWorkspace::State {
   // certified sweep needs only the bodies of the pairs that are due.
   void place_links(const kinematics::Joints& q) {
     model->robot.link_poses(q, link_poses);
-    pipe_pose = link_poses.back() * model->robot.flange_T_tcp() * tcp_T_pipe;
+    pipe_pose = link_poses.back() * flange_T_pipe;
     std::fill(placed.begin(), placed.end(), 0);
     std::fill(near_ready.begin(), near_ready.end(), 0);
     axes_ready = false;
@@ -673,13 +673,12 @@ CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
 void CollisionWorkspace::attach_pipe(const Eigen::Isometry3d& tcp_T_pipe, int grasped_section) {
   State& s = *state_;
   std::fill(s.rigid_clear.begin(), s.rigid_clear.end(), 0);
-  s.tcp_T_pipe = tcp_T_pipe;
+  const CollisionModel::Impl& m = *s.model;
+  s.flange_T_pipe = m.robot.flange_T_tcp() * tcp_T_pipe;
   s.grasped_section = grasped_section;
   s.pipe_attached = true;
-  const CollisionModel::Impl& m = *s.model;
   // The pipe's bodies at the zero configuration, for their lever arms.
-  const Eigen::Isometry3d world_T_pipe =
-      m.flange_T_world_at_zero.inverse() * m.robot.flange_T_tcp() * tcp_T_pipe;
+  const Eigen::Isometry3d world_T_pipe = m.flange_T_world_at_zero.inverse() * s.flange_T_pipe;
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     if (m.bodies[b].kind != CollisionModel::BodyKind::pipe) continue;
     const BodyShape& shape = m.shapes[b];
