@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <sstream>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -862,14 +861,15 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
         }
         const fcl::AABBd& box = s.box(static_cast<std::size_t>(body));
         const fcl::AABBd& other = m.obstacle_boxes[static_cast<std::size_t>(obstacle)];
+        double gap_m = 0;
         if (boxes_overlap(box, other)) {
-          const double gap_m = s.clearance(static_cast<std::size_t>(body), *m.obstacle_objects[static_cast<std::size_t>(obstacle)],
-                                           with_margin ? m.settings.safety_distance_m : 0.0);
+          gap_m = s.clearance(static_cast<std::size_t>(body), *m.obstacle_objects[static_cast<std::size_t>(obstacle)],
+                              with_margin ? m.settings.safety_distance_m : 0.0);
           if (gap_m <= 0 && s.obstacle_pair_fails(body, obstacle)) break;
-          reschedule(p, k, gap_m);
         } else {
-          reschedule(p, k, box_gap(box, other));
+          gap_m = box_gap(box, other);
         }
+        reschedule(p, k, gap_m);
         continue;
       }
       const std::size_t pair = static_cast<std::size_t>(p) - obstacle_pairs;
