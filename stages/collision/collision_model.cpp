@@ -43,8 +43,10 @@ struct CollisionModel::Impl {
   /// Per body pair: both bodies ride on the same joint, so their relative pose, and the
   /// pair's answer, are the same in every configuration (the carried pipe against the gripper).
   std::vector<std::uint8_t> rigid_pair;
-  /// Body–obstacle pairs the cell does not allow, bodies × obstacles in check order.
+  /// Body–obstacle pairs the cell does not allow, bodies × obstacles in check order; body b's
+  /// are obstacle_pairs[obstacle_pairs_begin[b] .. obstacle_pairs_begin[b + 1]).
   std::vector<std::pair<int, int>> obstacle_pairs;
+  std::vector<std::size_t> obstacle_pairs_begin;
   /// Per pair, obstacle pairs first: the body whose motion the sweep bounds and the first joint
   /// that moves it relative to the other side (0 against obstacles; relative to a body on the
   /// link of joint i, i + 1).
@@ -164,6 +166,13 @@ inline double box_gap_squared(const fcl::AABBd& a, const fcl::AABBd& b) {
 }
 // Distance between two boxes (0 when they overlap): a lower bound on their contents' distance.
 inline double box_gap(const fcl::AABBd& a, const fcl::AABBd& b) { return std::sqrt(box_gap_squared(a, b)); }
+// Whether the boxes lie more than d apart along one of the axes (so their gap exceeds d).
+inline bool apart_on_an_axis(const fcl::AABBd& a, const fcl::AABBd& b, double d) {
+  for (int i = 0; i < 3; ++i) {
+    if (a.min_[i] - b.max_[i] > d || b.min_[i] - a.max_[i] > d) return true;
+  }
+  return false;
+}
 
 BodyShape shape_of(const kinematics::CollisionPrimitive& p, double d) {
   BodyShape shape;
@@ -292,12 +301,14 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
   impl->use_tree = obstacles.size() >= Impl::kTreeFromObstacles;
 
   for (std::size_t b = 0; b < impl->bodies.size(); ++b) {
+    impl->obstacle_pairs_begin.push_back(impl->obstacle_pairs.size());
     for (std::size_t o = 0; o < obstacles.size(); ++o) {
       if (!impl->obstacle_pair_allowed(static_cast<int>(b), static_cast<int>(o))) {
         impl->obstacle_pairs.emplace_back(static_cast<int>(b), static_cast<int>(o));
       }
     }
   }
+  impl->obstacle_pairs_begin.push_back(impl->obstacle_pairs.size());
   for (const auto& [body, obstacle] : impl->obstacle_pairs) {
     impl->pair_moving.push_back(body);
     impl->pair_from.push_back(0);
@@ -401,7 +412,6 @@ struct CollisionWorkspace::State {
   // The joint axes at the placed state, world (axes_ready once computed).
   std::array<Eigen::Vector3d, kinematics::kDof> axis_origin{}, axis_world{};
   bool axes_ready = false;
-  std::vector<double> reach_m;
   kinematics::Joints step_abs{};
 
   // Scratch for the broadphase callback.
@@ -417,8 +427,7 @@ struct CollisionWorkspace::State {
         speed_from(m.bodies.size()),
         growth_from(m.bodies.size()),
         near_speed_from(m.bodies.size()),
-        near_ready(m.bodies.size(), 0),
-        reach_m(m.bodies.size(), 0) {
+        near_ready(m.bodies.size(), 0) {
     exact.reserve(m.shapes.size());
     inflated.reserve(m.shapes.size());
     inflated_boxes.resize(m.shapes.size());
@@ -798,47 +807,50 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     if (m.use_tree && !s.check(phase, nullptr)) return middle_fails();
     s.collided = false;
     const int horizon = std::max(middle - 1, steps - 1 - middle);
-    // How far each body may move from its middle pose, either way, over the whole segment:
-    // an obstacle whose box is farther from the body's box passes every state at once.
-    auto& reach = s.reach_m;
-    for (std::size_t b = 0; b < m.bodies.size(); ++b) {
-      if (!s.body_active(b)) continue;
-      const double tau = static_cast<double>(horizon) / steps;
-      const double far = s.speed_from[b][0] * tau;
-      const double near = (s.near_speed(b)[0] + s.growth_from[b][0] * tau / 2) * tau;
-      reach[b] = std::min(far, near) + 1e-9;
-    }
-    for (std::size_t p = 0; p < pair_count; ++p) {
-      double gap_m = 0;
-      if (p < obstacle_pairs) {
-        const auto [body, obstacle] = m.obstacle_pairs[p];
-        bool with_margin = true;
-        if (!s.body_active(static_cast<std::size_t>(body)) || s.obstacle_pair_exempt(body, obstacle, with_margin)) {
-          continue;  // exempt for the whole segment
-        }
-        const double gap_squared = box_gap_squared(s.inflated_boxes[static_cast<std::size_t>(body)],
-                                                   m.obstacle_boxes[static_cast<std::size_t>(obstacle)]);
-        if (gap_squared == 0 && !m.use_tree && s.obstacle_pair_fails(body, obstacle)) return middle_fails();
-        const double body_reach = reach[static_cast<std::size_t>(body)];
-        if (gap_squared > body_reach * body_reach) continue;
-        gap_m = std::sqrt(gap_squared);
-      } else {
-        const std::size_t pair = p - obstacle_pairs;
-        if (s.rigid_clear[pair]) continue;  // settled for every configuration
-        const auto [a, b] = m.body_pairs[pair];
-        if (s.body_pair_exempt(a, b)) continue;
-        gap_m = box_gap(s.inflated_boxes[static_cast<std::size_t>(a)], s.inflated_boxes[static_cast<std::size_t>(b)]);
-        if (gap_m == 0 && !m.use_tree && s.body_pair_fails(a, b)) return middle_fails();
-        if (m.rigid_pair[pair]) {
-          s.rigid_clear[pair] = 1;
-          continue;
-        }
-      }
+    auto schedule = [&](std::size_t p, double gap_m) {
       const int span = certified_states(p, gap_m, horizon);
-      if (middle - span <= 1 && middle + span >= steps - 1) continue;
+      if (middle - span <= 1 && middle + span >= steps - 1) return;
       middle_lo[p] = middle - span;
       middle_hi[p] = middle + span;
       bucket[static_cast<std::size_t>(middle - span > 1 ? 1 : middle + span + 1)].push_back(static_cast<int>(p));
+    };
+    // How far each body may move from its middle pose, either way, over the whole segment:
+    // an obstacle whose box is farther from the body's box passes every state at once. The
+    // bound over every configuration rejects most obstacles on a single axis; the tighter one
+    // from the middle state's lever arms is worked out once an obstacle comes within that.
+    const double tau = static_cast<double>(horizon) / steps;
+    for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+      if (!s.body_active(b)) continue;
+      const fcl::AABBd& box = s.inflated_boxes[b];
+      const double far = s.speed_from[b][0] * tau + 1e-9;
+      double reach = -1;
+      for (std::size_t p = m.obstacle_pairs_begin[b]; p < m.obstacle_pairs_begin[b + 1]; ++p) {
+        const int obstacle = m.obstacle_pairs[p].second;
+        const fcl::AABBd& other = m.obstacle_boxes[static_cast<std::size_t>(obstacle)];
+        if (apart_on_an_axis(box, other, far)) continue;
+        bool with_margin = true;
+        if (s.obstacle_pair_exempt(static_cast<int>(b), obstacle, with_margin)) continue;  // the whole segment
+        const double gap_squared = box_gap_squared(box, other);
+        if (gap_squared == 0 && !m.use_tree && s.obstacle_pair_fails(static_cast<int>(b), obstacle)) {
+          return middle_fails();
+        }
+        if (reach < 0) reach = std::min(far, (s.near_speed(b)[0] + s.growth_from[b][0] * tau / 2) * tau + 1e-9);
+        if (gap_squared > reach * reach) continue;
+        schedule(p, std::sqrt(gap_squared));
+      }
+    }
+    for (std::size_t pair = 0; pair < m.body_pairs.size(); ++pair) {
+      if (s.rigid_clear[pair]) continue;  // settled for every configuration
+      const auto [a, b] = m.body_pairs[pair];
+      if (s.body_pair_exempt(a, b)) continue;
+      const double gap_m =
+          box_gap(s.inflated_boxes[static_cast<std::size_t>(a)], s.inflated_boxes[static_cast<std::size_t>(b)]);
+      if (gap_m == 0 && !m.use_tree && s.body_pair_fails(a, b)) return middle_fails();
+      if (m.rigid_pair[pair]) {
+        s.rigid_clear[pair] = 1;
+        continue;
+      }
+      schedule(obstacle_pairs + pair, gap_m);
     }
   } else if (steps > 1) {
     for (std::size_t p = 0; p < pair_count; ++p) bucket[1].push_back(static_cast<int>(p));
