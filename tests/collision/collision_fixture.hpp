@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -23,8 +24,10 @@ class TempDir {
  public:
   explicit TempDir(const std::string& purpose = "") {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("pipegrasp-collision-" + std::to_string(::getpid()) + "-" + info->name() + purpose);
+    // A parameterised test's name ("Name/0") would nest a directory the destructor leaves behind.
+    std::string name = info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    path_ = fs::temp_directory_path() / ("pipegrasp-collision-" + std::to_string(::getpid()) + "-" + name + purpose);
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
