@@ -708,7 +708,7 @@ bool CollisionWorkspace::configuration_free(const kinematics::Joints& q, Phase p
 }
 
 bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1,
-                                      Phase phase, Contact* contact, int* states_checked) {
+                                      Phase phase, Contact* contact, int* states_checked, SweepHint* hint) {
   State& s = *state_;
   const CollisionModel::Impl& m = *s.model;
   constexpr int kDof = kinematics::kDof;
@@ -787,6 +787,27 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   };
   int evaluated = 0;
   kinematics::Joints q;
+  auto fails_at = [&](int k) {
+    if (contact) *contact = s.found;
+    if (states_checked) *states_checked = evaluated;
+    if (hint) hint->failed_at_t = static_cast<double>(k) / steps;
+    return false;
+  };
+  if (hint) {
+    hint->failed_at_t = -1;
+    // Where a neighbouring motion failed, this one often fails too: a state checked in full
+    // there first saves the sweep up to it (tens of states in the IK graph's cut segments).
+    if (hint->try_first_t > 0 && hint->try_first_t < 1 && steps > 1) {
+      const int k = std::clamp(static_cast<int>(std::lround(hint->try_first_t * steps)), 1, steps - 1);
+      if (steps < 4 || k != steps / 2) {
+        ++evaluated;
+        const double t = static_cast<double>(k) / steps;
+        for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
+        s.place(q);
+        if (!s.check(phase, nullptr)) return fails_at(k);
+      }
+    }
+  }
   if (steps >= 4) {
     // The middle state first, in full: a collision between two free end states lies away from
     // both more often than not, and a sweep would reach it only after half the segment — the
@@ -799,11 +820,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     const double t = static_cast<double>(middle) / steps;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
     s.place(q);
-    auto middle_fails = [&] {
-      if (contact) *contact = s.found;
-      if (states_checked) *states_checked = evaluated;
-      return false;
-    };
+    auto middle_fails = [&] { return fails_at(middle); };
     if (m.use_tree && !s.check(phase, nullptr)) return middle_fails();
     s.collided = false;
     const int horizon = std::max(middle - 1, steps - 1 - middle);
@@ -903,11 +920,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
       }
       reschedule(p, k, gap_m);
     }
-    if (s.collided) {
-      if (contact) *contact = s.found;
-      if (states_checked) *states_checked = evaluated;
-      return false;
-    }
+    if (s.collided) return fails_at(k);
   }
   if (states_checked) *states_checked = evaluated;
   return true;

@@ -108,6 +108,13 @@ class CollisionModel {
   std::shared_ptr<const Impl> impl_;
 };
 
+/// For segment_free: a state to check before any other, such as where a neighbouring motion
+/// failed, and where this motion failed.
+struct SweepHint {
+  double try_first_t = -1;  ///< segment parameter in (0, 1) of the state to try first; else none
+  double failed_at_t = -1;  ///< on failure, the failing state's parameter k/steps; else −1
+};
+
 class CollisionWorkspace {
  public:
   explicit CollisionWorkspace(const CollisionModel& model);
@@ -128,11 +135,13 @@ class CollisionWorkspace {
   /// True when every interior state of the joint-space motion q0 → q1 (at the model's
   /// resolution) is free: exactly the answer of configuration_free at each of them. The middle
   /// state is checked first; then a sweep evaluates each pair only at the states where its
-  /// clearance at an earlier one may have run out (see the source). On failure `contact` gets
-  /// the middle state's first failing pair, or else the first failing state's; `states_checked`
-  /// (when given) receives the number of states at which anything was evaluated.
+  /// clearance at an earlier one may have run out (see the source). A hint's state, when
+  /// given, is checked before all of them. On failure `contact` gets the first failing pair of
+  /// the hint's state, else of the middle state, else of the first failing state;
+  /// `states_checked` (when given) receives the number of states at which anything was
+  /// evaluated.
   bool segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1, Phase phase,
-                    Contact* contact = nullptr, int* states_checked = nullptr);
+                    Contact* contact = nullptr, int* states_checked = nullptr, SweepHint* hint = nullptr);
 
  private:
   struct State;

@@ -67,6 +67,7 @@ struct EvaluationWorkspace::State {
   std::vector<double> alpha;                       // per vertex
   std::vector<std::uint8_t> edges;                 // per layer pair, k_{i−1} × k_i
   std::vector<std::size_t> edge_begin;
+  std::vector<double> failed_at_t;                 // per layer pair: where its last edge failed
   std::vector<int> path;
   std::vector<kinematics::Joints> chosen;          // configuration per waypoint
   std::vector<std::uint8_t> good;                  // single IK: waypoint usable
@@ -87,6 +88,7 @@ struct EvaluationWorkspace::State {
     candidate_begin.resize(n + 1);
     layer_begin.resize(n + 1);
     edge_begin.resize(n + 1);
+    failed_at_t.resize(n);
     path.resize(n);
     chosen.resize(n);
     good.resize(n);
@@ -133,13 +135,18 @@ std::uint8_t& edge(State& s, std::size_t i, int u, int v) {
   return s.edges[s.edge_begin[i] + static_cast<std::size_t>(u * width + v)];
 }
 
+// Without a contact to report, the sweep first tries the state where the layer pair's last
+// edge failed: the edges between two layers tend to run into the same obstacle at the same
+// point of the motion.
 bool edge_passes(State& s, std::size_t i, int u, int v, collision::Contact* contact, int& checked) {
   std::uint8_t& status = edge(s, i, u, v);
   if (status == kUnknown) {
     ++checked;
     const auto& a = s.vertices[static_cast<std::size_t>(s.layer_begin[i - 1] + u)];
     const auto& b = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + v)];
-    status = s.collision.segment_free(a, b, segment_phase(i), contact) ? kPasses : kFails;
+    collision::SweepHint hint{s.failed_at_t[i], -1};
+    status = s.collision.segment_free(a, b, segment_phase(i), contact, nullptr, contact ? nullptr : &hint) ? kPasses : kFails;
+    if (status == kFails && !contact) s.failed_at_t[i] = hint.failed_at_t;
   }
   return status == kPasses;
 }
@@ -180,7 +187,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
       for (int u = 0; u < width_prev; ++u) {
         if (!s.reachable[static_cast<std::size_t>(s.layer_begin[i - 1] + u)]) continue;
         collision::Contact contact;
-        if (edge_passes(s, i, u, v, &contact, checked)) {
+        if (edge_passes(s, i, u, v, report ? &contact : nullptr, checked)) {
           s.reachable[static_cast<std::size_t>(s.layer_begin[i] + v)] = 1;
           any = true;
           break;
@@ -471,6 +478,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
                   static_cast<std::size_t>(s.layer_begin[i + 1] - s.layer_begin[i]);
   }
   s.edges.assign(edge_count, kUnknown);
+  std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
 
   const std::span<const int> layers(s.layer_begin.data(), n + 1);
   const PathCosts costs{s, w};

@@ -283,17 +283,18 @@ TEST(LargeCells, GiveTheSameAnswersThroughTheBroadphaseTree) {
 TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
   // The certified sweep must give every segment the answer configuration_free gives its
   // interior states, and a failing one the contact of its middle state or else of its first
-  // failing state. Random motions of the robot carrying Pipe1 through the FIAB cell, at random
-  // grasps, near the fixture and in flight.
+  // failing state; with a hint of a state to try first, the same answer, and on failure a
+  // state that fails. Random motions of the robot carrying Pipe1 through the FIAB cell, at
+  // random grasps, near the fixture and in flight.
   const Cell cell = Cell::load(source_jobs() / "cells" / "fiab.yaml", source_jobs());
   const kinematics::Robot robot = abb_robot(cell);
   const frame::PipeFrame pipe = frame::PipeFrame::build(pipegrasp::test::paper_pipe1_spec());
   const CollisionModel model(robot, cell, pipe, default_settings());
   CollisionWorkspace sweep(model), reference(model);
-  std::mt19937_64 random(7);
+  std::mt19937_64 random(7), hint_random(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   kinematics::IkSolutions solutions;
-  int free_segments = 0, failing_segments = 0;
+  int free_segments = 0, failing_segments = 0, hinted_failures = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     frame::Grasp grasp;
     grasp.section = static_cast<int>(unit(random) * static_cast<double>(pipe.sections().size()));
@@ -337,9 +338,20 @@ TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
       ++failing_segments;
       EXPECT_EQ(model.describe(contact), model.describe(expected_contact)) << "trial " << trial;
     }
+    SweepHint hint{unit(hint_random), 0.5};
+    ASSERT_EQ(sweep.segment_free(q0, q1, phase, nullptr, nullptr, &hint), expected) << "trial " << trial;
+    if (expected) {
+      EXPECT_EQ(hint.failed_at_t, -1) << "trial " << trial;
+    } else {
+      const int k = static_cast<int>(std::lround(hint.failed_at_t * steps));
+      ASSERT_TRUE(k >= 1 && k < steps) << "trial " << trial << ": " << hint.failed_at_t;
+      EXPECT_FALSE(reference.configuration_free(state(k), phase)) << "trial " << trial;
+      if (k == static_cast<int>(std::lround(hint.try_first_t * steps))) ++hinted_failures;
+    }
   }
   EXPECT_GT(free_segments, 100);
   EXPECT_GT(failing_segments, 100);
+  EXPECT_GT(hinted_failures, 20);  // failures found at the hint's state
 }
 
 }  // namespace
