@@ -14,6 +14,35 @@
 
 namespace pipegrasp::collision {
 
+bool primitive_box(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose, fcl::AABBd& box) {
+  auto around = [&](const Eigen::Vector3d& half) {
+    box.min_ = pose.translation() - half;
+    box.max_ = pose.translation() + half;
+    return true;
+  };
+  const auto rotation = pose.linear();
+  switch (geometry.getNodeType()) {
+    case fcl::GEOM_BOX:
+      return around(rotation.cwiseAbs() * (static_cast<const fcl::Boxd&>(geometry).side / 2));
+    case fcl::GEOM_CAPSULE: {
+      const auto& capsule = static_cast<const fcl::Capsuled&>(geometry);
+      return around((rotation.col(2).cwiseAbs() * (capsule.lz / 2)).array() + capsule.radius);
+    }
+    case fcl::GEOM_CYLINDER: {
+      // Its end discs of radius r normal to the axis a span r·√(1 − a_i²) along axis i.
+      const auto& cylinder = static_cast<const fcl::Cylinderd&>(geometry);
+      const Eigen::Vector3d axis = rotation.col(2);
+      Eigen::Vector3d half;
+      for (int i = 0; i < 3; ++i) {
+        half[i] = std::fabs(axis[i]) * cylinder.lz / 2 + cylinder.radius * std::sqrt(std::max(0.0, 1 - axis[i] * axis[i]));
+      }
+      return around(half);
+    }
+    case fcl::GEOM_SPHERE: return around(Eigen::Vector3d::Constant(static_cast<const fcl::Sphered&>(geometry).radius));
+    default: return false;
+  }
+}
+
 std::optional<SweptSphere> swept_sphere(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose) {
   double half_length = 0;
   SweptSphere swept;

@@ -1,13 +1,19 @@
 #pragma once
-// Closed-form distances between the primitive shapes the segment sweep meets most: its clearance
-// certificates need only lower bounds, and these cost a fraction of a GJK distance query.
+// Closed-form geometry of the primitive shapes the segment sweep meets most: their exact
+// axis-aligned boxes, and distance lower bounds (its clearance certificates need only those,
+// and they cost a fraction of a GJK distance query).
 
 #include <optional>
 
 #include <Eigen/Geometry>
 #include <fcl/geometry/collision_geometry.h>
+#include <fcl/math/bv/AABB.h>
 
 namespace pipegrasp::collision {
+
+/// The smallest axis-aligned box holding a box, capsule, cylinder or sphere at `pose` (FCL's
+/// computeBV bounds a cylinder by the box around it instead); false for other shapes.
+bool primitive_box(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose, fcl::AABBd& box);
 
 /// All points within `radius` of the segment p–q (world, m).
 struct SweptSphere {

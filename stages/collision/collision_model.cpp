@@ -112,18 +112,12 @@ int tag_index(const fcl::CollisionObjectd* object) {
 // FCL's CollisionObject::computeAABB() bounds a rotated shape by the cube around its bounding
 // sphere: a 5.9 m cable duct then spans the whole container and every pair near anything goes
 // to the narrow phase (measured: 38 narrow-phase calls per configuration in the FIAB cell).
-// These are the shape-specific boxes FCL's computeBV gives, and for meshes the box of the
+// These are the exact boxes of the primitives (closed_form.hpp), and for meshes the box of the
 // transformed vertices.
 fcl::AABBd tight_aabb(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose) {
   fcl::AABBd box;
+  if (primitive_box(geometry, pose, box)) return box;
   const fcl::Transform3d tf(pose.matrix());
-  switch (geometry.getNodeType()) {
-    case fcl::GEOM_BOX: fcl::computeBV(static_cast<const fcl::Boxd&>(geometry), tf, box); return box;
-    case fcl::GEOM_CAPSULE: fcl::computeBV(static_cast<const fcl::Capsuled&>(geometry), tf, box); return box;
-    case fcl::GEOM_CYLINDER: fcl::computeBV(static_cast<const fcl::Cylinderd&>(geometry), tf, box); return box;
-    case fcl::GEOM_SPHERE: fcl::computeBV(static_cast<const fcl::Sphered&>(geometry), tf, box); return box;
-    default: break;
-  }
   if (geometry.getObjectType() == fcl::OT_BVH) {
     const auto& mesh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(geometry);
     if (mesh.num_vertices > 0) {
@@ -468,7 +462,8 @@ struct CollisionWorkspace::State {
       const Eigen::Isometry3d& owner =
           body.kind == CollisionModel::BodyKind::pipe ? pipe_pose : link_poses[static_cast<std::size_t>(body.link)];
       world[b] = owner * model->shapes[b].local;
-      inflated_boxes[b] = tight_aabb(*model->shapes[b].inflated, world[b]);
+      const auto& inflated_shape = *model->shapes[b].inflated;
+      if (!primitive_box(inflated_shape, world[b], inflated_boxes[b])) inflated_boxes[b] = tight_aabb(inflated_shape, world[b]);
     }
     return inflated_boxes[b];
   }

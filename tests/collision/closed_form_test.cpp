@@ -4,10 +4,12 @@
 #include <memory>
 #include <random>
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/geometry/shape/utility.h>
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
@@ -103,6 +105,74 @@ TEST(DistanceLowerBound, IsBelowFclsDistanceAndExactForCapsulesSpheresAndBoxes) 
     }
   }
   EXPECT_GT(compared, 1000);
+}
+
+// primitive_box equals FCL's computeBV for boxes, capsules and spheres; for a cylinder it lies
+// inside FCL's box, holds the cylinder's end circles (where its extremes lie) and touches them.
+TEST(PrimitiveBox, IsTheSmallestBoxAroundEachPrimitive) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> coordinate(-1, 1), size(0.01, 0.5), angle(-M_PI, M_PI);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = (Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(coordinate(random), coordinate(random), coordinate(random));
+    fcl::AABBd fcl_box, box;
+    switch (trial % 4) {
+      case 0: {
+        const fcl::Boxd shape(2 * size(random), 2 * size(random), 2 * size(random));
+        fcl::computeBV(shape, pose, fcl_box);
+        ASSERT_TRUE(primitive_box(shape, pose, box));
+        break;
+      }
+      case 1: {
+        const fcl::Capsuled shape(size(random), 2 * size(random));
+        fcl::computeBV(shape, pose, fcl_box);
+        ASSERT_TRUE(primitive_box(shape, pose, box));
+        break;
+      }
+      case 2: {
+        const fcl::Sphered shape(size(random));
+        fcl::computeBV(shape, pose, fcl_box);
+        ASSERT_TRUE(primitive_box(shape, pose, box));
+        break;
+      }
+      default: {
+        const fcl::Cylinderd shape(size(random), 2 * size(random));
+        fcl::computeBV(shape, pose, fcl_box);
+        ASSERT_TRUE(primitive_box(shape, pose, box));
+        Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
+        constexpr int kRimPoints = 3600;
+        for (int end = -1; end <= 1; end += 2) {
+          for (int k = 0; k < kRimPoints; ++k) {
+            const double a = 2 * M_PI * k / kRimPoints;
+            const Eigen::Vector3d point =
+                pose * Eigen::Vector3d(shape.radius * std::cos(a), shape.radius * std::sin(a), end * shape.lz / 2);
+            low = low.cwiseMin(point);
+            high = high.cwiseMax(point);
+          }
+        }
+        for (int i = 0; i < 3; ++i) {
+          ASSERT_LE(box.min_[i], low[i] + 1e-12) << "trial " << trial;
+          ASSERT_GE(box.max_[i], high[i] - 1e-12) << "trial " << trial;
+          // The sampled circles miss the extremes by at most r·(1 − cos(π / kRimPoints)).
+          ASSERT_GE(box.min_[i], low[i] - 1e-6 * shape.radius) << "trial " << trial;
+          ASSERT_LE(box.max_[i], high[i] + 1e-6 * shape.radius) << "trial " << trial;
+          ASSERT_GE(box.min_[i], fcl_box.min_[i] - 1e-12) << "trial " << trial;
+          ASSERT_LE(box.max_[i], fcl_box.max_[i] + 1e-12) << "trial " << trial;
+        }
+        continue;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_NEAR(box.min_[i], fcl_box.min_[i], 1e-12) << "trial " << trial;
+      ASSERT_NEAR(box.max_[i], fcl_box.max_[i], 1e-12) << "trial " << trial;
+    }
+  }
+  fcl::AABBd box;
+  EXPECT_FALSE(primitive_box(fcl::BVHModel<fcl::OBBRSSd>(), Eigen::Isometry3d::Identity(), box));
 }
 
 }  // namespace
