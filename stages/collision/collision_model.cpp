@@ -523,6 +523,12 @@ struct CollisionWorkspace::State {
   // Returns true when the pair is closer than the margin (contact filled in).
   bool too_close(std::size_t b, const fcl::CollisionObjectd& other, bool with_margin,
                  Contact& contact) {
+    // Clearly beyond the margin in closed form (closed_form.hpp): every test below passes it.
+    constexpr double kClearlyApart_m = 1e-5;
+    const double margin_m = with_margin ? model->settings.safety_distance_m : 0.0;
+    const std::optional<double> bound =
+        distance_lower_bound(*model->shapes[b].exact, world[b], *other.collisionGeometry(), other.getTransform());
+    if (bound && *bound > margin_m + kClearlyApart_m) return false;
     sync(b);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
