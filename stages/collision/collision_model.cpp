@@ -774,7 +774,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   // with an empty bucket passes as a whole.
   auto& bucket = s.due_at;
   if (bucket.size() < static_cast<std::size_t>(steps) + 1) bucket.resize(static_cast<std::size_t>(steps) + 1);
-  for (auto& pairs : bucket) pairs.clear();
+  for (int k = 0; k <= steps; ++k) bucket[static_cast<std::size_t>(k)].clear();
   // The states around the middle that its box gaps certify per pair (empty: lo > hi).
   auto& middle_lo = s.middle_lo;
   auto& middle_hi = s.middle_hi;
@@ -877,7 +877,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     auto& due = bucket[static_cast<std::size_t>(k)];
     if (due.empty()) continue;
     // Pairs in configuration_free's order, so that a failing state reports the same pair.
-    std::sort(due.begin(), due.end());
+    if (contact) std::sort(due.begin(), due.end());
     ++evaluated;
     const double t = static_cast<double>(k) / steps;
     for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + step[j] * t;
