@@ -2,7 +2,7 @@
 # benchmark measures success against (within 0.1% of `total`). Produced with evaluator
 # version 2 by
 #   build/pipegrasp run jobs/pipeN.yaml --algo exhaustive --cache off
-# which searches the whole 1 mm x 1 deg x {0, 180} grid (8 s, 7 s and 23 s on 2 cores).
+# which searches the whole 1 mm x 1 deg x {0, 180} grid (about 8 s, 8 s and 25 s on 2 cores).
 # `near_optimal` describes the grasps within 0.1% of the optimum (near_optimal_count of them,
 # in theta = 0/180 pairs: the gripper is symmetric): each set is one neighbourhood. `survey`
 # is from `--survey` (every reachable grasp evaluated in full); Pipe3's feasible share is just
