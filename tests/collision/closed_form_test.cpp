@@ -20,6 +20,18 @@ double point_box_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& half)
   return (x.cwiseAbs() - half).cwiseMax(0.0).norm();
 }
 
+// Rotations about z, y and x by drawn angles, and a drawn translation.
+Eigen::Isometry3d random_pose(std::mt19937& random, std::uniform_real_distribution<double>& coordinate,
+                              std::uniform_real_distribution<double>& angle) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = (Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(coordinate(random), coordinate(random), coordinate(random));
+  return pose;
+}
+
 TEST(SegmentBoxDistance, KnownCases) {
   const Eigen::Vector3d half(0.5, 0.25, 0.1);
   // Parallel to the top face, 0.3 above it, overhanging both ends.
@@ -59,15 +71,7 @@ TEST(SegmentBoxDistance, EqualsTheDenselySampledMinimum) {
 TEST(DistanceLowerBound, IsBelowFclsDistanceAndExactForCapsulesSpheresAndBoxes) {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> coordinate(-0.6, 0.6), size(0.02, 0.3), angle(-M_PI, M_PI);
-  auto random_pose = [&] {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = (Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
-    pose.translation() = Eigen::Vector3d(coordinate(random), coordinate(random), coordinate(random));
-    return pose;
-  };
+  auto next_pose = [&] { return random_pose(random, coordinate, angle); };
   auto random_shape = [&](int kind) -> std::shared_ptr<fcl::CollisionGeometryd> {
     switch (kind) {
       case 0: return std::make_shared<fcl::Capsuled>(size(random), 2 * size(random));
@@ -81,7 +85,7 @@ TEST(DistanceLowerBound, IsBelowFclsDistanceAndExactForCapsulesSpheresAndBoxes) 
     const int kind_a = trial % 4, kind_b = (trial / 4) % 4;
     auto a = random_shape(kind_a);
     auto b = random_shape(kind_b);
-    const Eigen::Isometry3d pose_a = random_pose(), pose_b = random_pose();
+    const Eigen::Isometry3d pose_a = next_pose(), pose_b = next_pose();
     const std::optional<double> bound = distance_lower_bound(*a, pose_a, *b, pose_b);
     if (kind_a == 3 && kind_b == 3) {
       EXPECT_FALSE(bound.has_value());
@@ -113,12 +117,7 @@ TEST(PrimitiveBox, IsTheSmallestBoxAroundEachPrimitive) {
   std::mt19937 random(5);
   std::uniform_real_distribution<double> coordinate(-1, 1), size(0.01, 0.5), angle(-M_PI, M_PI);
   for (int trial = 0; trial < 2000; ++trial) {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = (Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(angle(random), Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
-    pose.translation() = Eigen::Vector3d(coordinate(random), coordinate(random), coordinate(random));
+    const Eigen::Isometry3d pose = random_pose(random, coordinate, angle);
     fcl::AABBd fcl_box, box;
     switch (trial % 4) {
       case 0: {
