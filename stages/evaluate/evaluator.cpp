@@ -88,7 +88,7 @@ struct EvaluationWorkspace::State {
     candidate_begin.resize(n + 1);
     layer_begin.resize(n + 1);
     edge_begin.resize(n + 1);
-    failed_at_t.resize(n);
+    failed_at_t.assign(n, -1.0);
     path.resize(n);
     chosen.resize(n);
     good.resize(n);
