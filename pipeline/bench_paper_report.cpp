@@ -260,6 +260,44 @@ std::vector<IterationStats> iteration_stats(const BenchResults& r, std::size_t p
   return stats;
 }
 
+// The last iteration's best of both modes, paired by seed, over the seeds whose runs end
+// feasible in both: a run that never finds a feasible grasp drops out of its mode's mean, so
+// the two means above can be over different seeds.
+struct PairedFinal {
+  std::size_t seeds = 0;
+  double multi_mean = kNaN, single_mean = kNaN;
+  std::size_t multi_lower = 0, equal = 0, multi_higher = 0;
+};
+
+PairedFinal paired_final(const BenchResults& r, std::size_t pipe) {
+  std::map<std::uint32_t, double> multi;
+  for (const SingleIkRun& run : r.single_ik) {
+    if (run.pipe == pipe && !run.single_ik && !run.best_total.empty() && run.best_constraint_cost.back() == 0) {
+      multi[run.seed] = run.best_total.back();
+    }
+  }
+  PairedFinal paired;
+  double multi_sum = 0, single_sum = 0;
+  for (const SingleIkRun& run : r.single_ik) {
+    if (run.pipe != pipe || !run.single_ik || run.best_total.empty() || run.best_constraint_cost.back() != 0) continue;
+    const auto found = multi.find(run.seed);
+    if (found == multi.end()) continue;
+    ++paired.seeds;
+    multi_sum += found->second;
+    single_sum += run.best_total.back();
+    // Equal up to the numeric IK's precision: the same grasp in both modes.
+    const double difference = found->second - run.best_total.back();
+    if (std::fabs(difference) <= 1e-6 * std::fabs(run.best_total.back())) ++paired.equal;
+    else if (difference < 0) ++paired.multi_lower;
+    else ++paired.multi_higher;
+  }
+  if (paired.seeds > 0) {
+    paired.multi_mean = multi_sum / static_cast<double>(paired.seeds);
+    paired.single_mean = single_sum / static_cast<double>(paired.seeds);
+  }
+  return paired;
+}
+
 double mean_seconds_per_iteration(const std::vector<IterationStats>& stats) {
   double sum = 0;
   for (const auto& s : stats) sum += s.mean_seconds;
@@ -630,6 +668,19 @@ std::string tables_markdown(const BenchResults& r) {
                  printf_string("%.3f", mean_seconds_per_iteration(multi)),
                  printf_string("%.3f", mean_seconds_per_iteration(single)),
                  paper != kPaperPipes.end() ? paper->second.time : kMissing});
+    }
+    md << "\nPaired by seed, over the seeds whose runs end feasible in both modes (final best cost):\n\n";
+    table_header(md, {"seeds", "multi-IK best cost", "single-IK best cost", "multi-IK lower by",
+                      "multi-IK lower / equal / higher"});
+    for (std::size_t p = 0; p < r.pipes.size(); ++p) {
+      const PairedFinal paired = paired_final(r, p);
+      const bool any = paired.seeds > 0;
+      table_row(md, r.pipes[p].name,
+                {std::to_string(paired.seeds), any ? cost_text(paired.multi_mean) : kMissing,
+                 any ? cost_text(paired.single_mean) : kMissing,
+                 any ? percent_text((paired.single_mean - paired.multi_mean) / paired.single_mean) : kMissing,
+                 std::to_string(paired.multi_lower) + " / " + std::to_string(paired.equal) + " / " +
+                     std::to_string(paired.multi_higher)});
     }
     md << "\nFigures: (a)–(c) best cost per iteration";
     for (const auto& p : r.pipes) md << " [" << p.name << "](fig13-cost-" << p.name << ".svg)";

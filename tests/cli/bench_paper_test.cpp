@@ -112,6 +112,28 @@ TEST_F(BenchPaper, WritesTablesCsvAndFiguresIndependentlyOfJobs) {
   }
   EXPECT_NE(tables.find("| Grasp Evaluations (paper) | 1100 | 845 | 832 | 2172 | 1205 |"), std::string::npos);
   EXPECT_NE(tables.find("19.6%"), std::string::npos);
+  {
+    // The paired comparison of one seed repeats the final costs of both modes.
+    const std::size_t fig13 = tables.find("## Fig. 13");
+    ASSERT_NE(fig13, std::string::npos);
+    const std::size_t row = tables.find("\n| pipe1 | ", fig13);
+    ASSERT_NE(row, std::string::npos);
+    const std::string line = tables.substr(row + 1, tables.find('\n', row + 1) - row - 1);
+    // | pipe1 | 6.2224 (1/1) | 6.2224 (1/1) | …
+    std::vector<std::string> cells;
+    for (std::size_t at = 1; at < line.size();) {
+      const std::size_t end = line.find(" |", at + 1);
+      if (end == std::string::npos) break;
+      cells.push_back(line.substr(at + 1, end - at - 1));
+      at = end + 2;
+    }
+    ASSERT_GE(cells.size(), 3u) << line;
+    ASSERT_EQ(cells[1].substr(cells[1].find(' ')), " (1/1)") << line;
+    ASSERT_EQ(cells[2].substr(cells[2].find(' ')), " (1/1)") << line;
+    const std::string multi = cells[1].substr(0, cells[1].find(' ')), single = cells[2].substr(0, cells[2].find(' '));
+    EXPECT_NE(tables.find("Paired by seed"), std::string::npos);
+    EXPECT_NE(tables.find("| pipe1 | 1 | " + multi + " | " + single + " |", row + 1), std::string::npos) << tables;
+  }
   const std::string machine = read_file(one / "machine.md");
   EXPECT_NE(machine.find("--runs 1 --pipes pipe1"), std::string::npos);
   EXPECT_NE(machine.find("logical CPUs"), std::string::npos);
