@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
-#include <vector>
 #include <memory>
+#include <vector>
 
 #include "evaluate/evaluator.hpp"
 

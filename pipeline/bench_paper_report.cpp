@@ -270,16 +270,17 @@ struct PairedFinal {
 };
 
 PairedFinal paired_final(const BenchResults& r, std::size_t pipe) {
+  auto ends_feasible = [pipe](const SingleIkRun& run) {
+    return run.pipe == pipe && !run.best_total.empty() && run.best_constraint_cost.back() == 0;
+  };
   std::map<std::uint32_t, double> multi;
   for (const SingleIkRun& run : r.single_ik) {
-    if (run.pipe == pipe && !run.single_ik && !run.best_total.empty() && run.best_constraint_cost.back() == 0) {
-      multi[run.seed] = run.best_total.back();
-    }
+    if (!run.single_ik && ends_feasible(run)) multi[run.seed] = run.best_total.back();
   }
   PairedFinal paired;
   double multi_sum = 0, single_sum = 0;
   for (const SingleIkRun& run : r.single_ik) {
-    if (run.pipe != pipe || !run.single_ik || run.best_total.empty() || run.best_constraint_cost.back() != 0) continue;
+    if (!run.single_ik || !ends_feasible(run)) continue;
     const auto found = multi.find(run.seed);
     if (found == multi.end()) continue;
     ++paired.seeds;
