@@ -35,11 +35,11 @@ trajectory:
   - {position_mm: [1700, -787.5, 926], rpy_deg: [0, 0, 22.5]}
   - {position_mm: [1950, -718.75, 926], rpy_deg: [0, 0, 33.75]}
   - {position_mm: [2200, -650, 926], rpy_deg: [0, 0, 45]}
-  - {position_mm: [2287.5, -400, 923.5], rpy_deg: [0, 7.5, 56.25]}
-  - {position_mm: [2375, -150, 921], rpy_deg: [0, 15, 67.5]}
-  - {position_mm: [2462.5, 100, 918.5], rpy_deg: [0, 22.5, 78.75]}
-  - {position_mm: [2550, 350, 916], rpy_deg: [0, 30, 90]}
-  - {position_mm: [2550, 350, 766], rpy_deg: [0, 30, 90]}
+  - {position_mm: [2287.5, -425, 923.5], rpy_deg: [0, 7.5, 56.25]}
+  - {position_mm: [2375, -200, 921], rpy_deg: [0, 15, 67.5]}
+  - {position_mm: [2462.5, 25, 918.5], rpy_deg: [0, 22.5, 78.75]}
+  - {position_mm: [2550, 250, 916], rpy_deg: [0, 30, 90]}
+  - {position_mm: [2550, 250, 766], rpy_deg: [0, 30, 90]}
 grid: {len_step_mm: 1, phi_step_deg: 1}
 objective:
   ahp: [[1, 6, 2], ["1/6", 1, "1/4"], ["1/2", 4, 1]]

@@ -5,8 +5,7 @@
 # which searches the whole 1 mm x 1 deg x {0, 180} grid (about 8 s, 8 s and 25 s on 2 cores).
 # `near_optimal` describes the grasps within 0.1% of the optimum (near_optimal_count of them,
 # in theta = 0/180 pairs: the gripper is symmetric): each set is one neighbourhood. `survey`
-# is from `--survey` (every reachable grasp evaluated in full); Pipe3's feasible share is just
-# under the 2% the benchmark problems aim at.
+# is from `--survey` (every reachable grasp evaluated in full).
 optima:
   - order: pipe1.yaml
     id: pipe1-fiab
@@ -29,9 +28,9 @@ optima:
   - order: pipe3.yaml
     id: pipe3-fiab
     grasp: "S7:26:-177:0"
-    total: 10.67135397539625
+    total: 10.673933952802804
     grid_size: 1049760
-    reachable: 248938
-    near_optimal_count: 8
-    near_optimal: "S7 len 26 mm x phi -180..-177 deg, theta 0/180"
-    survey: "20464 feasible (1.95%) in 9 regions of 9300, 5032, 3248, 2576, 158, 62, 38, 30 and 20 grasps"
+    reachable: 274360
+    near_optimal_count: 6
+    near_optimal: "S7 len 26 mm x phi -179..-177 deg, theta 0/180"
+    survey: "25760 feasible (2.45%) in 7 regions of 9866, 8824, 2904, 2616, 1480, 68 and 2 grasps"
