@@ -114,22 +114,22 @@ int tag_index(const fcl::CollisionObjectd* object) {
 // to the narrow phase (measured: 38 narrow-phase calls per configuration in the FIAB cell).
 // These are the exact boxes of the primitives (closed_form.hpp), and for meshes the box of the
 // transformed vertices.
-fcl::AABBd tight_aabb(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose) {
-  fcl::AABBd box;
-  if (primitive_box(geometry, pose, box)) return box;
+// Fills `box` in place: the segment sweep rebuilds the boxes of every placed state.
+void tight_aabb(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& pose, fcl::AABBd& box) {
+  if (primitive_box(geometry, pose, box)) return;
   const fcl::Transform3d tf(pose.matrix());
   if (geometry.getObjectType() == fcl::OT_BVH) {
     const auto& mesh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(geometry);
     if (mesh.num_vertices > 0) {
       box = fcl::AABBd(tf * mesh.vertices[0]);
       for (int v = 1; v < mesh.num_vertices; ++v) box += tf * mesh.vertices[v];
-      return box;
+      return;
     }
   }
   // Any other geometry: the cube around its bounding sphere, as FCL does.
   const Eigen::Vector3d center = tf * geometry.aabb_center;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(geometry.aabb_radius);
-  return fcl::AABBd(center - half, center + half);
+  box = fcl::AABBd(center - half, center + half);
 }
 
 // The oriented box of a primitive shape; false for meshes, which keep only their AABB.
@@ -284,7 +284,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
         obstacles[o].world_pose);
     object->setUserData(index_tag(static_cast<int>(o)));
     object->computeAABB();
-    impl->obstacle_boxes.push_back(tight_aabb(*obstacles[o].geometry, obstacles[o].world_pose));
+    tight_aabb(*obstacles[o].geometry, obstacles[o].world_pose, impl->obstacle_boxes.emplace_back());
     fcl::OBBd obb;
     impl->has_obstacle_obb.push_back(oriented_box(*obstacles[o].geometry, obstacles[o].world_pose, obb) ? 1 : 0);
     impl->obstacle_obbs.push_back(obb);
@@ -462,8 +462,7 @@ struct CollisionWorkspace::State {
       const Eigen::Isometry3d& owner =
           body.kind == CollisionModel::BodyKind::pipe ? pipe_pose : link_poses[static_cast<std::size_t>(body.link)];
       world[b] = owner * model->shapes[b].local;
-      const auto& inflated_shape = *model->shapes[b].inflated;
-      if (!primitive_box(inflated_shape, world[b], inflated_boxes[b])) inflated_boxes[b] = tight_aabb(inflated_shape, world[b]);
+      tight_aabb(*model->shapes[b].inflated, world[b], inflated_boxes[b]);
     }
     return inflated_boxes[b];
   }
