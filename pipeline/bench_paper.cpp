@@ -215,9 +215,12 @@ struct DirectEvaluator {
   evaluate::EvaluationWorkspace& workspace;
   evaluate::EvaluationOptions options;
 
-  void operator()(std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores) const {
+  void operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                  std::span<evaluate::GraspScore> scores) const {
+    evaluate::EvaluationOptions with_cutoff = options;
     for (std::size_t i = 0; i < grasps.size(); ++i) {
-      scores[i] = evaluate::evaluate(problem, workspace, grasps[i], options).score;
+      with_cutoff.cutoff = cutoffs[i];
+      scores[i] = evaluate::evaluate(problem, workspace, grasps[i], with_cutoff).score;
     }
   }
 };

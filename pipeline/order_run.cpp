@@ -30,7 +30,7 @@ frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, 
     grasps.resize(count);
     scores.resize(count);
     for (std::uint64_t i = 0; i < count; ++i) grasps[i] = grid.at(start + i);
-    evaluator.evaluate(grasps, scores);
+    evaluator.evaluate(grasps, {}, scores);
     for (std::uint64_t i = 0; i < count; ++i) {
       if (evaluate::better(scores[i], best_score)) {
         best_score = scores[i];
@@ -128,11 +128,12 @@ CachedEvaluator::CachedEvaluator(const evaluate::Problem& problem, int threads,
       store_(store != nullptr && store->enabled() ? store : nullptr),
       context_(std::move(context)) {}
 
-void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
+void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
                                  std::span<evaluate::GraspScore> scores) {
   requested_ += grasps.size();
   if (store_ == nullptr) {
-    evaluator_.evaluate(grasps, scores);
+    evaluator_.evaluate(grasps, cutoffs, scores);
+    count_bounded(scores);
     if (on_batch) on_batch(requested_);
     return;
   }
@@ -140,6 +141,7 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
   indices_.resize(grasps.size());
   for (std::size_t i = 0; i < grasps.size(); ++i) indices_[i] = static_cast<std::int64_t>(grid.index_of(grasps[i]));
   misses_.clear();
+  miss_cutoffs_.clear();
   miss_at_.clear();
   try {
     const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
@@ -151,13 +153,15 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
         ++hits_;
       } else {
         misses_.push_back(grasps[i]);
+        miss_cutoffs_.push_back(cutoffs[i]);
         miss_at_.push_back(i);
       }
     }
   } catch (const cache::CacheError& e) {
     std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
     store_ = nullptr;
-    evaluator_.evaluate(grasps, scores);
+    evaluator_.evaluate(grasps, cutoffs, scores);
+    count_bounded(scores);
     if (on_batch) on_batch(requested_);
     return;
   }
@@ -166,12 +170,15 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps,
     if (miss_records_.size() < misses_.size()) miss_records_.resize(misses_.size());
     // The detail is a view into the evaluating thread's workspace, valid only during the call:
     // its part of the record is encoded there, the score's part afterwards.
-    evaluator_.evaluate(misses_, miss_scores_, [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
-      begin_evaluation_record(detail, miss_records_[j]);
-    });
+    evaluator_.evaluate(misses_, miss_cutoffs_, miss_scores_,
+                        [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
+                          if (!miss_scores_[j].bounded) begin_evaluation_record(detail, miss_records_[j]);
+                        });
     for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
+    count_bounded(miss_scores_);
     try {
       for (std::size_t j = 0; j < misses_.size(); ++j) {
+        if (miss_scores_[j].bounded) continue;
         finish_evaluation_record(miss_scores_[j], miss_records_[j]);
         store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
       }
@@ -224,12 +231,12 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     evaluator.on_batch = settings.progress;
     const optimise::OptimiserResult result = optimise::optimise(
         problem.pipe(), problem.grid(), optimiser,
-        [&](std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores) {
-          evaluator(grasps, scores);
-        });
+        [&](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+            std::span<evaluate::GraspScore> scores) { evaluator(grasps, cutoffs, scores); });
     outcome.best = result.best;
     run.evaluations = result.evaluations;
     run.cache_hits = evaluator.hits();
+    run.bounded = evaluator.bounded();
     run.iterations = result.iterations;
     for (const auto& entry : result.trace) {
       evaluate::GraspScore score;

@@ -16,10 +16,12 @@
 namespace pipegrasp::cli {
 
 /// An optimise::BatchEvaluator that looks every grasp up in the memo store (one get_many per
-/// batch), evaluates only the misses with an evaluate::ParallelEvaluator, stores each as a
-/// complete evaluation record (score and detail, cache_keys.hpp; encoded on the evaluating
-/// thread) and flushes once per batch. Because a stored score is the exact bytes of an earlier
-/// evaluation of the same key, the scores are bit-identical with a cold, warm or disabled
+/// batch), evaluates only the misses with an evaluate::ParallelEvaluator, with their cutoffs,
+/// stores each complete one as an evaluation record (score and detail, cache_keys.hpp; encoded
+/// on the evaluating thread) and flushes once per batch. A bounded score is not an evaluation
+/// record and is not stored: a later run needing it evaluates the grasp again. Because a stored
+/// score is the exact bytes of an earlier evaluation of the same key, and a bounded or an exact
+/// score steer an optimiser alike, the results are bit-identical with a cold, warm or disabled
 /// cache. A store failure after open (disk full, lock timeout) is reported once on stderr and
 /// the evaluator carries on without the cache, with the same results.
 ///
@@ -31,9 +33,12 @@ class CachedEvaluator {
   CachedEvaluator(const evaluate::Problem& problem, int threads, evaluate::EvaluationOptions options,
                   cache::MemoStore* store, std::string context);
 
-  void operator()(std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores);
+  void operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                  std::span<evaluate::GraspScore> scores);
 
   std::uint64_t hits() const noexcept { return hits_; }
+  /// Requests answered with a bounded score (evaluated with their cutoff, not stored).
+  std::uint64_t bounded() const noexcept { return bounded_; }
   std::uint64_t requested() const noexcept { return requested_; }
   /// Called after every batch with the number of grasps requested so far (for progress).
   std::function<void(std::uint64_t requested)> on_batch;
@@ -43,10 +48,15 @@ class CachedEvaluator {
   evaluate::ParallelEvaluator evaluator_;
   cache::MemoStore* store_;
   std::string context_;
-  std::uint64_t hits_ = 0, requested_ = 0;
+  void count_bounded(std::span<const evaluate::GraspScore> scores) {
+    for (const evaluate::GraspScore& s : scores) bounded_ += s.bounded ? 1 : 0;
+  }
+
+  std::uint64_t hits_ = 0, bounded_ = 0, requested_ = 0;
   // Scratch reused between batches.
   std::vector<std::int64_t> indices_;
   std::vector<frame::GridGrasp> misses_;
+  std::vector<double> miss_cutoffs_;
   std::vector<std::size_t> miss_at_;
   std::vector<evaluate::GraspScore> miss_scores_;
   std::vector<std::string> miss_records_;  ///< one slot per miss, written by its evaluating thread

@@ -79,6 +79,7 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
   }
   doc["evaluations"] = run.evaluations;
   doc["cache_hits"] = run.cache_hits;
+  if (run.bounded) doc["bounded"] = *run.bounded;
   doc["seconds"] = run.seconds;
   if (run.iterations) doc["iterations"] = *run.iterations;
   if (!run.trace.empty()) {

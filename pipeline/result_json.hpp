@@ -28,6 +28,7 @@ struct RunInfo {
   bool certified = false;
   std::uint64_t evaluations = 0;
   std::uint64_t cache_hits = 0;
+  std::optional<std::uint64_t> bounded;  ///< metaheuristics only
   double seconds = 0;
   std::optional<int> iterations;
   std::vector<TracePoint> trace;

@@ -91,6 +91,12 @@ properties:
       retreat_samples: {type: integer, minimum: 0}
   evaluations: {type: integer, minimum: 0}
   cache_hits: {type: integer, minimum: 0}
+  bounded:
+    description: >-
+      Grasp requests a cutoff settled without a complete evaluation: a Bees Algorithm recruit or
+      a PSO position that could not beat its site or personal best. Their scores are not cached.
+    type: integer
+    minimum: 0
   input_hash:
     description: >-
       Written by `pipegrasp batch`: digest of the order file, its evaluation context and the

@@ -506,7 +506,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     if (path_cost == kInfinity) break;
     if (options.cutoff < GraspScore::kInfinityCost && !(path_cost + o2_cost < options.cutoff)) {
       Evaluation result;
-      result.bounded = true;
+      result.score.bounded = true;
       result.score.total = path_cost + o2_cost;
       return result;
     }

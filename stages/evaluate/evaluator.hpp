@@ -74,6 +74,11 @@ struct GraspScore {
   double joint_motion = 0;   ///< O1, rad² (feasible only)
   double deformation_mm = 0; ///< O2, mm (feasible only)
   double manipulability = 0; ///< O3 (feasible only)
+  /// Set by an evaluation that its cutoff stopped (EvaluationOptions::cutoff): `total` is then
+  /// only a lower bound, at or above the cutoff, and the grasp may even be infeasible. It ranks
+  /// as a feasible grasp of that total, so it never beats an incumbent whose total was the
+  /// cutoff; nothing else may be read from it.
+  bool bounded = false;
   bool feasible() const noexcept { return constraint_cost == 0; }
   static constexpr double kInfinityCost = 1e300;
 };
@@ -139,8 +144,8 @@ struct EvaluationOptions {
   bool single_ik = false;
   /// Stops the evaluation as soon as the cost of a path search (a lower bound on the total, since
   /// checks only ever remove vertices and edges) plus w2·O2 is not below this, and returns that
-  /// bound as `total` with `bounded` true: the grasp cannot beat an incumbent of this cost.
-  /// kInfinityCost disables the shortcut.
+  /// bound as `total` with GraspScore::bounded set: the grasp cannot beat a feasible incumbent
+  /// of this cost. kInfinityCost disables the shortcut.
   double cutoff = GraspScore::kInfinityCost;
 };
 
@@ -161,12 +166,11 @@ class EvaluationWorkspace {
 
 struct Evaluation {
   GraspScore score;
-  bool bounded = false;  ///< see EvaluationOptions::cutoff
 };
 
 /// What the last evaluate() call with a workspace found besides the score, for callers that keep
 /// more than scores (the memo cache). A view into the workspace, valid until it evaluates again.
-/// Filled by every complete evaluation (not by one that returned `bounded`).
+/// Filled by every complete evaluation (not by one whose score is `bounded`).
 struct EvaluationDetail {
   /// The chosen configuration per waypoint; empty unless the grasp is feasible.
   std::span<const kinematics::Joints> path;

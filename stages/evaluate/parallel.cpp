@@ -15,16 +15,19 @@ ParallelEvaluator::ParallelEvaluator(const Problem& problem, int threads, Evalua
 
 ParallelEvaluator::~ParallelEvaluator() = default;
 
-void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores) {
-  evaluate(grasps, scores, DetailSink{});
+void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                                 std::span<GraspScore> scores) {
+  evaluate(grasps, cutoffs, scores, DetailSink{});
 }
 
-void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores,
-                                 const DetailSink& sink) {
+void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                                 std::span<GraspScore> scores, const DetailSink& sink) {
   std::atomic<std::size_t> next{0};
   auto worker = [&](EvaluationWorkspace& workspace) {
+    EvaluationOptions options = options_;
     for (std::size_t i; (i = next.fetch_add(1)) < grasps.size();) {
-      scores[i] = pipegrasp::evaluate::evaluate(problem_, workspace, grasps[i], options_).score;
+      if (!cutoffs.empty()) options.cutoff = cutoffs[i];
+      scores[i] = pipegrasp::evaluate::evaluate(problem_, workspace, grasps[i], options).score;
       if (sink) sink(i, last_detail(workspace));
     }
   };

@@ -17,14 +17,16 @@ class ParallelEvaluator {
   ParallelEvaluator(const Problem& problem, int threads, EvaluationOptions options = {});
   ~ParallelEvaluator();
 
-  /// scores[i] = evaluate(grasps[i]).score for every i.
-  void evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores);
+  /// scores[i] = evaluate(grasps[i]).score for every i, with the options' cutoff, or with
+  /// cutoffs[i] when `cutoffs` is not empty (then it has one entry per grasp).
+  void evaluate(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                std::span<GraspScore> scores);
   /// Called on the evaluating thread right after grasps[i] was evaluated, with i and the
   /// evaluation's detail (see last_detail); calls for different i may run concurrently.
   using DetailSink = std::function<void(std::size_t i, const EvaluationDetail& detail)>;
   /// As above, and hands every evaluation's detail to `sink`.
-  void evaluate(std::span<const frame::GridGrasp> grasps, std::span<GraspScore> scores,
-                const DetailSink& sink);
+  void evaluate(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                std::span<GraspScore> scores, const DetailSink& sink);
   int threads() const noexcept { return static_cast<int>(workspaces_.size()); }
 
  private:

@@ -54,6 +54,7 @@ OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& 
   detail::Run run(grid, settings, evaluate, observer);
 
   std::vector<Candidate> candidates;
+  std::vector<double> cutoffs;   // parallel to candidates: a recruit matters only if it beats its site
   std::vector<Site> population;  // the sites and scouts the next iteration ranks
 
   // The new scouts of an iteration are the last entries of `candidates`, from `first` on.
@@ -81,23 +82,27 @@ OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& 
     population.clear();
 
     candidates.clear();
+    cutoffs.clear();
     std::vector<std::size_t> recruits_begin;  // per site, its first recruit in `candidates`
     for (std::size_t s = 0; s < sites.size(); ++s) {
       recruits_begin.push_back(candidates.size());
       const int recruits = static_cast<int>(s) < b.ne ? b.nre : b.nrb;
+      const double cutoff = sites[s].score.feasible() ? sites[s].score.total : evaluate::GraspScore::kInfinityCost;
       for (int r = 0; r < recruits; ++r) {
         candidates.push_back(
             {local_search_grasp(frame, grid, sites[s].grasp, sites[s].ngh, strategy, random),
              sites[s].grasp});
+        cutoffs.push_back(cutoff);
       }
     }
     recruits_begin.push_back(candidates.size());
     const std::size_t scouts_begin = candidates.size();
     while (candidates.size() < static_cast<std::size_t>(b.ns)) {
       candidates.push_back({random_grasp(grid, random), std::nullopt});
+      cutoffs.push_back(evaluate::GraspScore::kInfinityCost);
     }
 
-    const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates);
+    const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates, cutoffs);
 
     for (std::size_t s = 0; s < sites.size(); ++s) {
       Site& site = sites[s];

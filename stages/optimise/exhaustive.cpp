@@ -124,7 +124,7 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
       const std::uint64_t index = order[start + k];
       if (bounds[index] > limit) continue;
       const evaluate::Evaluation& e = block_results[k];
-      if (e.bounded) {
+      if (e.score.bounded) {
         ++result.bounded;
         continue;
       }

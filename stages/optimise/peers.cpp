@@ -53,8 +53,11 @@ class PeerRun {
     const std::uint64_t index = grid_.index_of(grasp);
     auto it = memo_.find(index);
     if (it == memo_.end()) {
+      // pagmo's algorithms read every fitness exactly: no cutoff.
       evaluate::GraspScore score;
-      evaluate_(std::span<const frame::GridGrasp>(&grasp, 1), std::span<evaluate::GraspScore>(&score, 1));
+      const double no_cutoff = evaluate::GraspScore::kInfinityCost;
+      evaluate_(std::span<const frame::GridGrasp>(&grasp, 1), std::span<const double>(&no_cutoff, 1),
+                std::span<evaluate::GraspScore>(&score, 1));
       it = memo_.emplace(index, score).first;
       best_.offer(grasp, index, score);
       if (best_.reaches(settings_.target_cost)) reached_target_ = true;

@@ -55,6 +55,7 @@ OptimiserResult run_pso(const frame::PipeFrame& frame, const frame::GraspGrid& g
   detail::Run run(grid, settings, evaluate, observer);
   std::vector<Particle> swarm(n);
   std::vector<Candidate> candidates(n);
+  std::vector<double> cutoffs(n);
 
   auto round_position = [&](Particle& p) {
     p.at.section = p.section;
@@ -143,9 +144,11 @@ OptimiserResult run_pso(const frame::PipeFrame& frame, const frame::GraspGrid& g
       }
       round_position(p);
       candidates[i] = {p.at, std::nullopt};
+      // The new position matters only if it beats the personal best.
+      cutoffs[i] = p.best_score.feasible() ? p.best_score.total : evaluate::GraspScore::kInfinityCost;
     }
 
-    const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates);
+    const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates, cutoffs);
     for (std::size_t i = 0; i < n; ++i) {
       Particle& p = swarm[i];
       if (evaluate::better(scores[i], p.best_score)) {

@@ -24,7 +24,7 @@ class BestGrasp {
  public:
   /// Keeps `grasp` when it ranks before the best so far (or is the first).
   void offer(const frame::GridGrasp& grasp, std::uint64_t index, const evaluate::GraspScore& score) noexcept {
-    if (have_ && !ranks_before(score, index, score_, index_)) return;
+    if (score.bounded || (have_ && !ranks_before(score, index, score_, index_))) return;
     have_ = true;
     grasp_ = grasp;
     index_ = index;
@@ -63,10 +63,12 @@ class Run {
       const BatchEvaluator& evaluate, const GenerationObserver& observer)
       : grid_(grid), settings_(settings), evaluate_(evaluate), observer_(observer) {}
 
-  /// Scores one iteration's generated grasps: the unseen ones (each once) go to the evaluator
-  /// in a single batch, the rest come from the memo. Ends the iteration: updates the best
-  /// grasp and appends a trace entry. Returns the scores parallel to `candidates`.
-  std::vector<evaluate::GraspScore> evaluate_iteration(const std::vector<Candidate>& candidates);
+  /// Scores one iteration's generated grasps: the unseen ones (each once, with the largest of
+  /// their cutoffs) go to the evaluator in a single batch, the rest come from the memo. Ends
+  /// the iteration: updates the best grasp and appends a trace entry. Returns the scores
+  /// parallel to `candidates`. `cutoffs` is empty (no cutoffs) or parallel to `candidates`.
+  std::vector<evaluate::GraspScore> evaluate_iteration(const std::vector<Candidate>& candidates,
+                                                       const std::vector<double>& cutoffs = {});
 
   /// True once max_iterations iterations have run or the target has been reached.
   bool done() const noexcept;
@@ -87,6 +89,7 @@ class Run {
   std::vector<TraceEntry> trace_;
   // Scratch reused between iterations.
   std::vector<frame::GridGrasp> batch_;
+  std::vector<double> batch_cutoffs_;
   std::vector<evaluate::GraspScore> batch_scores_;
 };
 

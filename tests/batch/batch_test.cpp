@@ -35,7 +35,7 @@ using pipegrasp::batch_test::replace_once;
 // cache or an earlier run.
 json without_volatile(json doc) {
   if (doc.is_object()) {
-    for (const char* key : {"seconds", "cache_hits", "skipped"}) doc.erase(key);
+    for (const char* key : {"seconds", "cache_hits", "bounded", "skipped"}) doc.erase(key);
     if (doc.contains("counts")) doc["counts"].erase("skipped");
     for (auto& [key, value] : doc.items()) value = without_volatile(value);
   } else if (doc.is_array()) {
@@ -95,7 +95,10 @@ TEST_F(Batch, RerunHitsTheCacheForEveryGraspAndGivesTheSameResult) {
   const json cold = load("cold/p/result.json"), warm = load("warm/p/result.json"), off = load("off/p/result.json");
   EXPECT_EQ(cold["cache_hits"], 0);
   EXPECT_GT(warm["evaluations"].get<int>(), 0);
-  EXPECT_EQ(warm["cache_hits"], warm["evaluations"]);
+  // The warm run takes every exact score from the cache (it adds no record, below) and
+  // settles the rest by their cutoffs again.
+  EXPECT_GT(warm["cache_hits"].get<int>(), 0);
+  EXPECT_GE(warm["cache_hits"].get<int>() + warm["bounded"].get<int>(), warm["evaluations"].get<int>());
   EXPECT_EQ(off["cache_hits"], 0);
   EXPECT_EQ(without_volatile(cold), without_volatile(warm));
   EXPECT_EQ(without_volatile(cold), without_volatile(off));
@@ -190,17 +193,23 @@ TEST_F(Batch, EveryInputOfTheEvaluationChangesTheKeyAndNothingElseDoes) {
       {"optimiser", field("strategy: str3", "strategy: str1"), "", true},
       {"export and comments", [](std::string& t) { replace_once(t, "export: [rapid, csv, report]", "export: [csv]"); t = "# another comment\n" + t; }, "", true},
   };
+  auto grasp_records = [&] {
+    return pipegrasp::cache::MemoStore::open(work_ / "c.sqlite").stats().grasp_evaluations;
+  };
   int n = 0;
   for (const Change& change : changes) {
     const std::string id = "q" + std::to_string(n++);
     order("a", id, 1, change.edit);
+    const std::uint64_t records_before = grasp_records();
     ASSERT_EQ(pipegrasp("run jobs/a/" + id + ".yaml --cache c.sqlite --out o" + change.extra_args), 0)
         << change.name << ": " << stderr_of();
     const json result = load("o/" + id + "/result.json");
     if (change.same_key) {
       EXPECT_GT(result["cache_hits"].get<int>(), 0) << change.name;
       if (change.name == "id only") {
-        EXPECT_EQ(result["cache_hits"], evaluations);
+        // The same run again: every exact score comes from the cache, the rest are bounded.
+        EXPECT_EQ(grasp_records(), records_before);
+        EXPECT_GE(result["cache_hits"].get<int>() + result["bounded"].get<int>(), evaluations);
       }
     } else {
       EXPECT_EQ(result["cache_hits"], 0) << change.name;

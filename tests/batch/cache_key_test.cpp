@@ -279,7 +279,7 @@ TEST(EvaluationRecord, RealEvaluationsRoundTrip) {
   std::vector<evaluate::GraspScore> scores(grasps.size());
   std::vector<std::string> records(grasps.size());
   evaluate::ParallelEvaluator evaluator(problem, 2);
-  evaluator.evaluate(grasps, scores, [&](std::size_t i, const evaluate::EvaluationDetail& detail) {
+  evaluator.evaluate(grasps, {}, scores, [&](std::size_t i, const evaluate::EvaluationDetail& detail) {
     cli::begin_evaluation_record(detail, records[i]);
   });
   std::size_t feasible = 0;

@@ -95,7 +95,11 @@ TEST_F(OrderRunCache, SecondRunTakesEveryGraspAndEveryDeformationFromTheCache) {
   EXPECT_LE(grasp_records, cold.run.evaluations);
 
   const cli::OrderRunOutcome warm = run(file, &store_);
-  EXPECT_EQ(warm.run.cache_hits, warm.run.evaluations);
+  // Every grasp the warm run needed exactly came from the cache (it stores no new record,
+  // below); the others its cutoffs settled again, as they did in the cold run.
+  EXPECT_GT(warm.run.cache_hits, 0u);
+  EXPECT_GT(cold.run.bounded.value_or(0), 0u);
+  EXPECT_GE(warm.run.cache_hits + warm.run.bounded.value_or(0), warm.run.evaluations);
   EXPECT_EQ(warm.deformations.loaded, cold.deformations.stored);
   EXPECT_EQ(warm.deformations.computed, 0u);  // not even for the best grasp's report
   EXPECT_EQ(warm.deformations.stored, 0u);

@@ -47,6 +47,7 @@ class Run : public ::testing::Test {
     nlohmann::json json = nlohmann::json::parse(text);
     json.erase("seconds");
     json.erase("cache_hits");  // the second and later runs reuse the first run's cache
+    json.erase("bounded");     // and so need fewer cutoffs
     return json;
   }
 

@@ -191,12 +191,12 @@ TEST(Evaluator, CutoffSkipsEdgeChecksOnlyForGraspsThatCannotWin) {
     EvaluationOptions low;
     low.cutoff = full.score.total * 0.5;  // the grasp cannot beat this
     const Evaluation bounded = evaluate(problem, workspace, problem.grid().at(i), low);
-    EXPECT_TRUE(bounded.bounded);
+    EXPECT_TRUE(bounded.score.bounded);
     EXPECT_LE(bounded.score.total, full.score.total);
     EvaluationOptions high;
     high.cutoff = full.score.total * 2;
     const Evaluation exact = evaluate(problem, workspace, problem.grid().at(i), high);
-    EXPECT_FALSE(exact.bounded);
+    EXPECT_FALSE(exact.score.bounded);
     EXPECT_EQ(exact.score.total, full.score.total);
   }
 }

@@ -144,7 +144,7 @@ TEST(PeerRun, DeterministicPerSeedAndWithinBudget) {
     s.seed = 11;
     std::uint64_t sent = 0;
     const std::thread::id caller = std::this_thread::get_id();
-    const BatchEvaluator counting = [&](std::span<const frame::GridGrasp> grasps,
+    const BatchEvaluator counting = [&](std::span<const frame::GridGrasp> grasps, std::span<const double>,
                                         std::span<evaluate::GraspScore> scores) {
       ASSERT_EQ(std::this_thread::get_id(), caller);  // pagmo evaluates nothing on threads of its own
       ASSERT_EQ(grasps.size(), 1u);
@@ -199,7 +199,7 @@ struct Bowl {
 
 TEST(PeerRun, FindsTheOptimumOfASmallProblem) {
   const Bowl bowl;
-  const BatchEvaluator evaluator = [&](std::span<const frame::GridGrasp> grasps,
+  const BatchEvaluator evaluator = [&](std::span<const frame::GridGrasp> grasps, std::span<const double>,
                                        std::span<evaluate::GraspScore> scores) {
     for (std::size_t i = 0; i < grasps.size(); ++i) scores[i] = bowl.score(grasps[i]);
   };

@@ -58,6 +58,36 @@ TEST(OptimiserRun, BatchPartitioningDoesNotChangeTheRun) {
   }
 }
 
+// A bounded score for every grasp that cannot beat its cutoff (the harshest the contract
+// allows) steers each algorithm exactly as the exact score: the same grasps generated, the same
+// result and trace. BA recruits and PSO positions have cutoffs; the GA sends none.
+TEST(OptimiserRun, BoundedScoresDoNotChangeTheRun) {
+  const Synthetic problem;
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    for (const parse::OptimiserSettings& s : every_algorithm(seed)) {
+      SCOPED_TRACE(name(s) + " seed " + std::to_string(seed));
+      std::vector<std::uint64_t> exact_generated, bounded_generated;
+      auto recorder = [&](std::vector<std::uint64_t>& out) {
+        return [&problem, &out](int, std::span<const Candidate> c) {
+          for (const Candidate& x : c) out.push_back(problem.grid.index_of(x.grasp));
+        };
+      };
+      int bounded = 0;
+      const OptimiserResult a = optimise(problem.frame, problem.grid, s, problem.evaluator(), recorder(exact_generated));
+      const OptimiserResult b =
+          optimise(problem.frame, problem.grid, s, problem.bounding(&bounded), recorder(bounded_generated));
+      expect_same_result(a, b);
+      EXPECT_FALSE(b.score.bounded);
+      EXPECT_EQ(exact_generated, bounded_generated);
+      if (s.algorithm == "ga") {
+        EXPECT_EQ(bounded, 0);
+      } else {
+        EXPECT_GT(bounded, 0);
+      }
+    }
+  }
+}
+
 // `evaluations` counts distinct grasps; none is ever sent twice; each iteration makes at most
 // one call; the trace counts add up.
 TEST(OptimiserRun, DistinctEvaluationCountIsExact) {
@@ -150,7 +180,8 @@ TEST(OptimiserRun, RefusesOtherAlgorithms) {
 // An order with no feasible grasp still gives an answer: the least infeasible grasp.
 TEST(OptimiserRun, AllInfeasibleGivesTheLeastViolatingGrasp) {
   const Synthetic problem;
-  const BatchEvaluator infeasible = [&](std::span<const frame::GridGrasp> g, std::span<evaluate::GraspScore> out) {
+  const BatchEvaluator infeasible = [&](std::span<const frame::GridGrasp> g, std::span<const double>,
+                                        std::span<evaluate::GraspScore> out) {
     for (std::size_t i = 0; i < g.size(); ++i) {
       out[i].constraint_cost = 1 + std::abs(g[i].len_index - 40) / 10 + g[i].section;
     }

@@ -82,7 +82,7 @@ struct Synthetic {
 
   /// A BatchEvaluator that records every grasp it is sent.
   BatchEvaluator evaluator(std::vector<std::uint64_t>* sent = nullptr, int* calls = nullptr) const {
-    return [this, sent, calls](std::span<const frame::GridGrasp> grasps,
+    return [this, sent, calls](std::span<const frame::GridGrasp> grasps, std::span<const double>,
                                std::span<evaluate::GraspScore> scores) {
       if (calls) ++*calls;
       for (std::size_t i = 0; i < grasps.size(); ++i) {
@@ -95,7 +95,8 @@ struct Synthetic {
   /// Evaluates a batch back to front, split between two threads: a caller that partitions
   /// the work differently must not change the run.
   BatchEvaluator reversed_two_threads() const {
-    return [this](std::span<const frame::GridGrasp> grasps, std::span<evaluate::GraspScore> scores) {
+    return [this](std::span<const frame::GridGrasp> grasps, std::span<const double>,
+                  std::span<evaluate::GraspScore> scores) {
       const std::size_t n = grasps.size();
       auto part = [&](std::size_t begin, std::size_t end) {
         for (std::size_t k = end; k-- > begin;) scores[k] = score(grasps[k]);
@@ -103,6 +104,24 @@ struct Synthetic {
       std::thread other(part, n / 2, n);
       part(0, n / 2);
       other.join();
+    };
+  }
+
+  /// Returns a bounded score, at exactly the cutoff, for every grasp that cannot beat its
+  /// cutoff — infeasible ones included — as the harshest evaluator the contract allows.
+  /// Counts them in `bounded`.
+  BatchEvaluator bounding(int* bounded) const {
+    return [this, bounded](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                           std::span<evaluate::GraspScore> scores) {
+      for (std::size_t i = 0; i < grasps.size(); ++i) {
+        scores[i] = score(grasps[i]);
+        if (cutoffs[i] < evaluate::GraspScore::kInfinityCost && !(scores[i].feasible() && scores[i].total < cutoffs[i])) {
+          scores[i] = evaluate::GraspScore{};
+          scores[i].total = cutoffs[i];
+          scores[i].bounded = true;
+          ++*bounded;
+        }
+      }
     };
   }
 };
