@@ -87,7 +87,7 @@ OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& 
     for (std::size_t s = 0; s < sites.size(); ++s) {
       recruits_begin.push_back(candidates.size());
       const int recruits = static_cast<int>(s) < b.ne ? b.nre : b.nrb;
-      const double cutoff = sites[s].score.feasible() ? sites[s].score.total : evaluate::GraspScore::kInfinityCost;
+      const double cutoff = detail::cutoff_beating(sites[s].score);
       for (int r = 0; r < recruits; ++r) {
         candidates.push_back(
             {local_search_grasp(frame, grid, sites[s].grasp, sites[s].ngh, strategy, random),

@@ -40,6 +40,7 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
   // up: a grasp exactly at the incumbent's total might still become the best by its lower
   // grid index, so only a bound above it may stand in for its score.
   batch_.clear();
+  batch_indices_.clear();
   batch_cutoffs_.clear();
   std::vector<std::uint64_t> indices(candidates.size());
   std::unordered_map<std::uint64_t, std::size_t> fresh;
@@ -51,6 +52,7 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
     const auto [at, inserted] = fresh.emplace(indices[i], batch_.size());
     if (inserted) {
       batch_.push_back(candidates[i].grasp);
+      batch_indices_.push_back(indices[i]);
       batch_cutoffs_.push_back(cutoff);
     } else {
       batch_cutoffs_[at->second] = std::max(batch_cutoffs_[at->second], cutoff);
@@ -58,21 +60,22 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < batch_.size(); ++i) {
-    const auto known = memo_.find(grid_.index_of(batch_[i]));
+    const auto known = memo_.find(batch_indices_[i]);
     if (known != memo_.end() && !(known->second.bounded && known->second.total < batch_cutoffs_[i])) continue;
     batch_[kept] = batch_[i];
+    batch_indices_[kept] = batch_indices_[i];
     batch_cutoffs_[kept++] = batch_cutoffs_[i];
   }
   batch_.resize(kept);
+  batch_indices_.resize(kept);
   batch_cutoffs_.resize(kept);
   if (!batch_.empty()) {
     batch_scores_.assign(batch_.size(), evaluate::GraspScore{});
     evaluate_(std::span<const frame::GridGrasp>(batch_), std::span<const double>(batch_cutoffs_),
               std::span<evaluate::GraspScore>(batch_scores_));
     for (std::size_t i = 0; i < batch_.size(); ++i) {
-      const std::uint64_t index = grid_.index_of(batch_[i]);
-      memo_.insert_or_assign(index, batch_scores_[i]);
-      best_.offer(batch_[i], index, batch_scores_[i]);
+      memo_.insert_or_assign(batch_indices_[i], batch_scores_[i]);
+      best_.offer(batch_[i], batch_indices_[i], batch_scores_[i]);
     }
   }
 

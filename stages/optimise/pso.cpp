@@ -145,7 +145,7 @@ OptimiserResult run_pso(const frame::PipeFrame& frame, const frame::GraspGrid& g
       round_position(p);
       candidates[i] = {p.at, std::nullopt};
       // The new position matters only if it beats the personal best.
-      cutoffs[i] = p.best_score.feasible() ? p.best_score.total : evaluate::GraspScore::kInfinityCost;
+      cutoffs[i] = detail::cutoff_beating(p.best_score);
     }
 
     const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates, cutoffs);

@@ -19,6 +19,12 @@ inline bool ranks_before(const evaluate::GraspScore& a, std::uint64_t a_index,
   return a_index < b_index;
 }
 
+/// The cutoff a grasp gets when it matters only if it beats `incumbent`: the incumbent's total
+/// when feasible (an infeasible incumbent bounds nothing).
+inline double cutoff_beating(const evaluate::GraspScore& incumbent) noexcept {
+  return incumbent.feasible() ? incumbent.total : evaluate::GraspScore::kInfinityCost;
+}
+
 /// The best grasp evaluated so far in a run, by ranks_before.
 class BestGrasp {
  public:
@@ -89,6 +95,7 @@ class Run {
   std::vector<TraceEntry> trace_;
   // Scratch reused between iterations.
   std::vector<frame::GridGrasp> batch_;
+  std::vector<std::uint64_t> batch_indices_;
   std::vector<double> batch_cutoffs_;
   std::vector<evaluate::GraspScore> batch_scores_;
 };
