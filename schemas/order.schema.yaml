@@ -129,8 +129,8 @@ properties:
           nre: {type: integer, minimum: 0, maximum: 100000, default: 10}
           nrb: {type: integer, minimum: 0, maximum: 100000, default: 3}
           stlim: {type: integer, minimum: 1, maximum: 100000, default: 10}
-          neighbourhood: {description: "initial neighbourhood as a proportion of each variable's range", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
-          shrink: {description: "factor applied to a neighbourhood that did not improve", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
+          neighbourhood: {description: "initial neighbourhood as a proportion of each variable's range", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
+          shrink: {description: "factor applied to a neighbourhood that did not improve", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.7}
       ga:
         type: object
         additionalProperties: false
@@ -144,7 +144,7 @@ properties:
         default: {}
         properties:
           population: {type: integer, minimum: 2, maximum: 100000, default: 34}
-          connectivity: {description: "share of the swarm each particle sees", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
+          connectivity: {description: "share of the swarm each particle sees", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
   collision:
     type: object
     additionalProperties: false
