@@ -144,7 +144,7 @@ properties:
         default: {}
         properties:
           population: {type: integer, minimum: 2, maximum: 100000, default: 34}
-          connectivity: {description: "share of the swarm each particle sees", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
+          connectivity: {description: "share of the swarm each particle sees", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
   collision:
     type: object
     additionalProperties: false

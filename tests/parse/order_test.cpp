@@ -34,6 +34,29 @@ TEST(Order, LoadsThePapersPipes) {
   for (int s = 0; s < 8; ++s) EXPECT_NEAR(order.pipe.section(s).length_m * 1000, lengths_mm[s], 1e-12);
 }
 
+// pipe3.yaml sets no optimiser parameters but the algorithm, strategy and seed, so the loader
+// fills the rest from the schema's defaults: they must be the settings' own defaults, which
+// the benchmark and every caller that builds settings in code rely on.
+TEST(Order, SchemaDefaultsAreTheOptimiserSettingsDefaults) {
+  const OptimiserSettings loaded = load_order(kJobs / "pipe3.yaml").optimiser;
+  const OptimiserSettings defaults;
+  EXPECT_EQ(loaded.max_iterations, defaults.max_iterations);
+  EXPECT_EQ(loaded.target_cost, defaults.target_cost);
+  const BeesSettings& b = loaded.bees;
+  EXPECT_EQ(b.ns, defaults.bees.ns);
+  EXPECT_EQ(b.ne, defaults.bees.ne);
+  EXPECT_EQ(b.nb, defaults.bees.nb);
+  EXPECT_EQ(b.nre, defaults.bees.nre);
+  EXPECT_EQ(b.nrb, defaults.bees.nrb);
+  EXPECT_EQ(b.stlim, defaults.bees.stlim);
+  EXPECT_EQ(b.neighbourhood, defaults.bees.neighbourhood);
+  EXPECT_EQ(b.shrink, defaults.bees.shrink);
+  EXPECT_EQ(loaded.ga.population, defaults.ga.population);
+  EXPECT_EQ(loaded.ga.mutation_rate, defaults.ga.mutation_rate);
+  EXPECT_EQ(loaded.pso.population, defaults.pso.population);
+  EXPECT_EQ(loaded.pso.connectivity, defaults.pso.connectivity);
+}
+
 TEST(Order, TableThreeLengthsOfPipesOneAndTwo) {
   const double pipe1_mm[] = {200, 200, 150, 200, 400, 100};
   const Order one = load_order(kJobs / "pipe1.yaml");
