@@ -31,11 +31,11 @@ struct ObjectiveSettings {
 
 struct BeesSettings {
   int ns = 34, ne = 1, nb = 4, nre = 10, nrb = 3, stlim = 10;
-  // The paper gives neither the initial neighbourhood nor the shrink factor. These two won a
-  // sweep of neighbourhood 0.1–0.3 × shrink 0.6–0.8 × stlim 5–20 over the nine Table 5 sets
-  // with Str3 on the three paper pipes, on seeds outside the benchmark's (1001–1020, checked
-  // on 3001–3020): 96.3% of runs reach the optimum on both, against 92.8% and 93.7% with
-  // 0.1 and 0.8.
+  // The paper gives neither the initial neighbourhood nor the shrink factor. These two came
+  // out of a sweep (neighbourhood 0.05–1, shrink 0.5–0.9, stlim 5–20) over the nine Table 5
+  // sets with Str3 on the three paper pipes, on seeds outside the benchmark's (1001–1020,
+  // checked on 3001–3020): 96.3% of runs reach the optimum on both, against 92.8% and 93.7%
+  // with 0.1 and 0.8.
   double neighbourhood = 0.2;
   double shrink = 0.7;
 };
