@@ -19,8 +19,9 @@
 // the run's best by its lower grid index); kInfinityCost otherwise, and for BA scouts and the
 // GA. The caller may return a `bounded` score for a grasp whose total cannot be below its
 // cutoff (evaluate::EvaluationOptions::cutoff), which skips most of its collision checks, or
-// the exact score; the run is the same either way, bit for bit. A bounded score is never the run's best, and a grasp whose memo entry is
-// bounded below a later cutoff is sent again (it still counts as one distinct grasp).
+// the exact score; the run is the same either way, bit for bit. A bounded score is never the
+// run's best, and a grasp whose memo entry is bounded below a later cutoff is sent again (it
+// still counts as one distinct grasp).
 //
 // Determinism. All random choices come from one generator (optimise::Random, std::mt19937_64
 // seeded with settings.seed, with this library's own distributions). The same frame, grid,
@@ -49,7 +50,8 @@ namespace pipegrasp::optimise {
 /// Scores grasps[i] into scores[i] for every i (the spans have the same size, never zero); may
 /// return a bounded score where the grasp's score is not below cutoffs[i] (see Cutoffs above).
 /// Called once per iteration at most, from the thread that called optimise().
-using BatchEvaluator = std::function<void(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+using BatchEvaluator = std::function<void(std::span<const frame::GridGrasp> grasps,
+                                          std::span<const double> cutoffs,
                                           std::span<evaluate::GraspScore> scores)>;
 
 /// One generated grasp, as shown to a GenerationObserver.
