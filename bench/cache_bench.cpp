@@ -204,7 +204,7 @@ SampleEvaluation sample(std::int64_t index, bool feasible) {
     e.score.deformation_mm = angle(rng) + 4;
     e.score.manipulability = angle(rng) + 17;
     for (std::size_t i = 0; i < kWaypoints; ++i) {
-      pipegrasp::kinematics::Joints q;
+      pipegrasp::kinematics::Joints q(pipegrasp::kinematics::kArmJoints);
       for (double& v : q) v = angle(rng);
       e.path.push_back(q);
     }

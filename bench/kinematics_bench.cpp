@@ -36,8 +36,8 @@ const Fixture& fixture(const std::string& name) {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> noise(-0.05, 0.05);
     for (std::size_t n = 0; n < kPool; ++n) {
-      Joints q, seed;
-      for (std::size_t i = 0; i < kDof; ++i) {
+      Joints q = slot->robot.zero_configuration(), seed = q;
+      for (std::size_t i = 0; i < q.size(); ++i) {
         const JointLimit& lim = slot->robot.joints()[i].limit;
         q[i] = std::uniform_real_distribution<double>(lim.lower + 0.1, lim.upper - 0.1)(rng);
         seed[i] = q[i] + noise(rng);

@@ -75,7 +75,7 @@ enum : std::uint8_t {
 };
 constexpr std::size_t kHeaderBytes = 8;
 constexpr std::size_t kObjectivesBytes = 4 * 8;
-constexpr std::size_t kJointsBytes = kinematics::kDof * 8;
+constexpr std::size_t kJointsBytes = kinematics::kArmJoints * 8;
 constexpr std::size_t kMaxWaypoints = 0xffff;
 
 std::size_t status_bytes(std::size_t n) { return (n + 3) / 4; }
@@ -302,10 +302,10 @@ std::optional<CachedEvaluation> decode_evaluation(std::string_view bytes) {
   e.score = score_of(bytes, r);
   e.approach_failed = (r.flags & kApproachFailed) != 0;
   if (r.flags & kHasPath) {
-    e.path.resize(n);
+    e.path.assign(n, kinematics::Joints(kinematics::kArmJoints));
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < kinematics::kDof; ++j) {
-        e.path[i][j] = get_double(bytes, r.path_at + (i * kinematics::kDof + j) * 8);
+      for (std::size_t j = 0; j < kinematics::kArmJoints; ++j) {
+        e.path[i][j] = get_double(bytes, r.path_at + (i * kinematics::kArmJoints + j) * 8);
       }
     }
   }

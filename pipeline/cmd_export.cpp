@@ -93,12 +93,14 @@ void add_export_command(CLI::App& app) {
                              std::to_string(problem.waypoint_count()));
       }
       std::vector<kinematics::Joints> path;
+      const std::size_t joint_count = problem.robot().joint_count();
       for (std::size_t i = 0; i < waypoints.size(); ++i) {
-        if (!waypoints[i].contains("joints_rad") || waypoints[i]["joints_rad"].size() != 6) {
-          throw InputError({options->result}, "waypoints[" + std::to_string(i) + "].joints_rad", "six joint values expected");
+        if (!waypoints[i].contains("joints_rad") || waypoints[i]["joints_rad"].size() != joint_count) {
+          throw InputError({options->result}, "waypoints[" + std::to_string(i) + "].joints_rad",
+                           std::to_string(joint_count) + " joint values expected");
         }
-        kinematics::Joints q{};
-        for (std::size_t j = 0; j < 6; ++j) q[j] = waypoints[i]["joints_rad"][j].get<double>();
+        kinematics::Joints q(joint_count);
+        for (std::size_t j = 0; j < joint_count; ++j) q[j] = waypoints[i]["joints_rad"][j].get<double>();
         path.push_back(q);
       }
       const exporter::Motion motion = job_motion(problem, g, path, "approach");

@@ -44,8 +44,8 @@ void check_values(const std::vector<double>& values, std::size_t expected,
 }
 
 kin::Joints to_joints(const std::vector<double>& values) {
-  kin::Joints q{};
-  for (std::size_t i = 0; i < kin::kDof; ++i) q[i] = values[i];
+  kin::Joints q(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) q[i] = values[i];
   return q;
 }
 
@@ -75,7 +75,7 @@ void run_ik(const IkOptions& options) {
   out["frame"] = "world (the robot mount plate when no cell is given)";
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   if (!options.joints.empty()) {
-    check_values(options.joints, kin::kDof, "--joints", "q1..q6 in radians");
+    check_values(options.joints, robot.joint_count(), "--joints", "q1..q6 in radians");
     const kin::Joints q = to_joints(options.joints);
     out["joints"] = joints_json(q);
     out["within_limits"] = robot.within_limits(q);
@@ -103,7 +103,7 @@ void run_ik(const IkOptions& options) {
   out["truncated"] = solutions->truncated;
 
   if (!options.seed.empty()) {
-    check_values(options.seed, kin::kDof, "--seed", "q1..q6 in radians");
+    check_values(options.seed, robot.joint_count(), "--seed", "q1..q6 in radians");
     const auto numeric = kin::numeric_ik(robot, target, to_joints(options.seed));
     out["numeric"] = numeric ? joints_json(*numeric) : nlohmann::json(nullptr);
   }

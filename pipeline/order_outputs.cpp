@@ -72,7 +72,7 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
     w.ik_solutions = wp.ik_solutions;
     w.free_solutions = wp.free_solutions;
     if (score.feasible()) {
-      w.joints_rad = wp.joints;
+      w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
       w.max_deformation_mm = wp.max_deformation_mm;
       w.force_manipulability = wp.force_manipulability;
     }

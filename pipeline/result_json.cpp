@@ -53,7 +53,7 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
     item["pipe_pose"] = matrix(wp.pipe_pose);
     item["tcp_pose"] = matrix(wp.tcp_pose);
     if (score.feasible()) {
-      item["joints_rad"] = wp.joints;
+      item["joints_rad"] = std::vector<double>(wp.joints.begin(), wp.joints.end());
       item["max_deformation_mm"] = wp.max_deformation_mm;
       item["force_manipulability"] = wp.force_manipulability;
     }

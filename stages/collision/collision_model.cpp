@@ -23,6 +23,9 @@
 namespace pipegrasp::collision {
 
 using Geometry = std::shared_ptr<const fcl::CollisionGeometry<double>>;
+constexpr std::size_t kMaxJoints = kinematics::Joints::kCapacity;
+// The gripper and the carried pipe ride on the arm's last joint, the flange's.
+constexpr int kFlangeJoint = static_cast<int>(kinematics::kArmJoints) - 1;
 
 struct BodyShape {
   Eigen::Isometry3d local = Eigen::Isometry3d::Identity();  ///< in the owner's frame
@@ -33,6 +36,7 @@ struct BodyShape {
 
 struct CollisionModel::Impl {
   kinematics::Robot robot;
+  std::size_t joint_count = 0;  ///< robot.joint_count()
   Cell cell;
   CollisionSettings settings;
   std::vector<Body> bodies;
@@ -54,22 +58,22 @@ struct CollisionModel::Impl {
   /// lever_m[b][j]: a bound on the distance of any point of body b's inflated twin from the
   /// axis of joint j, over all configurations (0 for joints after the body's own). Pipe
   /// bodies get theirs per grasp (CollisionWorkspace::attach_pipe).
-  std::vector<std::array<double, kinematics::kDof>> lever_m;
+  std::vector<std::array<double, kMaxJoints>> lever_m;
   /// Each joint's axis (a point on it and its direction) at the zero configuration, world.
-  std::array<Eigen::Vector3d, kinematics::kDof> axis_point{}, axis_direction{};
+  std::array<Eigen::Vector3d, kMaxJoints> axis_point{}, axis_direction{};
   /// The same axis in the frame of the link it turns (axis_link), whose origin lies on it.
-  std::array<int, kinematics::kDof> axis_link{};
-  std::array<Eigen::Vector3d, kinematics::kDof> axis_local{};
+  std::array<int, kMaxJoints> axis_link{};
+  std::array<Eigen::Vector3d, kMaxJoints> axis_local{};
   Eigen::Isometry3d flange_T_world_at_zero = Eigen::Isometry3d::Identity();
 
   /// lever_m of a sphere (centre at the zero configuration, world; radius) carried by joint
   /// `joint`; see the constructor.
-  std::array<double, kinematics::kDof> levers(int joint, const Eigen::Vector3d& centre, double radius) const {
+  std::array<double, kMaxJoints> levers(int joint, const Eigen::Vector3d& centre, double radius) const {
     auto from_axis = [&](int j, const Eigen::Vector3d& p) {
       const Eigen::Vector3d r = p - axis_point[static_cast<std::size_t>(j)];
       return (r - r.dot(axis_direction[static_cast<std::size_t>(j)]) * axis_direction[static_cast<std::size_t>(j)]).norm();
     };
-    std::array<double, kinematics::kDof> lever{};
+    std::array<double, kMaxJoints> lever{};
     const auto own = static_cast<std::size_t>(joint);
     lever[own] = from_axis(joint, centre) + radius;
     double along_chain = (centre - axis_point[own]).norm() + radius;  // |p − o_{j+1}| bound
@@ -95,7 +99,7 @@ struct CollisionModel::Impl {
   bool use_tree = false;
 
   Impl(const kinematics::Robot& r, const Cell& c, const CollisionSettings& s)
-      : robot(r), cell(c), settings(s) {}
+      : robot(r), joint_count(r.joint_count()), cell(c), settings(s) {}
   bool obstacle_pair_allowed(int body, int obstacle) const {
     return obstacle_allowed[static_cast<std::size_t>(body) * cell.obstacles().size() +
                             static_cast<std::size_t>(obstacle)] != 0;
@@ -208,7 +212,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
   }
   for (const auto& primitive : robot.gripper_collision()) {
     impl->bodies.push_back({primitive.name, primitive.name, BodyKind::gripper,
-                            static_cast<int>(links.size()) - 1, kinematics::kDof - 1, -1,
+                            static_cast<int>(links.size()) - 1, kFlangeJoint, -1,
                             primitive.name.rfind("finger", 0) == 0});
     impl->shapes.push_back(shape_of(primitive, d));
   }
@@ -222,7 +226,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
     shape.exact = std::make_shared<fcl::Capsuled>(radius, section.length_m);
     shape.inflated = std::make_shared<fcl::Capsuled>(radius + d, section.length_m);
     shape.inflation_exact = true;
-    impl->bodies.push_back({"pipe:" + section.id, "pipe", BodyKind::pipe, -1, kinematics::kDof - 1,
+    impl->bodies.push_back({"pipe:" + section.id, "pipe", BodyKind::pipe, -1, kFlangeJoint,
                             static_cast<int>(s), false});
     impl->shapes.push_back(std::move(shape));
   }
@@ -269,7 +273,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
       // The links behind joints 4–6 meet at the spherical wrist: its joint limits keep them
       // apart by design, and their primitives only approximate the real castings there.
       const bool wrist_links = x.kind == BodyKind::link && y.kind == BodyKind::link &&
-                               x.joint >= kinematics::kDof - 3 && y.joint >= kinematics::kDof - 3;
+                               x.joint >= kFlangeJoint - 2 && y.joint >= kFlangeJoint - 2;
       if (wrist_links) continue;
       if (robot_pair && x.link == y.link) continue;
       if (allowed_by_cell(x.acm_name, y.acm_name)) continue;
@@ -320,10 +324,10 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
   // configuration; a point's distance from axis j is at most the sum of those along the chain.
   {
     std::vector<Eigen::Isometry3d> poses(links.size());
-    robot.link_poses(kinematics::Joints{}, poses);
+    robot.link_poses(robot.zero_configuration(), poses);
     kinematics::Jacobian jacobian;
-    robot.jacobian(kinematics::Joints{}, jacobian);
-    std::array<bool, kinematics::kDof> seen{};
+    robot.jacobian(robot.zero_configuration(), jacobian);
+    std::array<bool, kMaxJoints> seen{};
     for (std::size_t l = 0; l < links.size(); ++l) {
       const int j = links[l].joint;
       if (j >= 0 && !seen[static_cast<std::size_t>(j)]) {
@@ -395,18 +399,18 @@ struct CollisionWorkspace::State {
   // segment_free's scratch: the lever arms with the carried pipe's filled in, each pair's next
   // state to evaluate, and each body's motion bound per unit of the segment parameter from
   // joint j on.
-  std::vector<std::array<double, kinematics::kDof>> lever_m;
+  std::vector<std::array<double, kMaxJoints>> lever_m;
   std::vector<std::vector<int>> due_at;
   std::vector<int> middle_lo, middle_hi;
-  std::vector<std::array<double, kinematics::kDof + 1>> speed_from;
+  std::vector<std::array<double, kMaxJoints + 1>> speed_from;
   // Per body, from joint j on: Σ_{i ≥ j} |q1_i − q0_i| · speed_from[b][i + 1] (how fast the
   // lever arms can grow), and Σ_{i ≥ j} |q1_i − q0_i| · (the lever arms at the placed state).
-  std::vector<std::array<double, kinematics::kDof + 1>> growth_from, near_speed_from;
+  std::vector<std::array<double, kMaxJoints + 1>> growth_from, near_speed_from;
   std::vector<std::uint8_t> near_ready;
   // The joint axes at the placed state, world (axes_ready once computed).
-  std::array<Eigen::Vector3d, kinematics::kDof> axis_origin{}, axis_world{};
+  std::array<Eigen::Vector3d, kMaxJoints> axis_origin{}, axis_world{};
   bool axes_ready = false;
-  kinematics::Joints step_abs{};
+  std::array<double, kMaxJoints> step_abs{};
 
   // Scratch for the broadphase callback.
   int current_body = 0;
@@ -476,12 +480,12 @@ struct CollisionWorkspace::State {
 
   // near_speed_from of body b at the placed state (box(b) first): its bounding sphere's
   // distance from each joint axis there instead of the bound over every configuration.
-  const std::array<double, kinematics::kDof + 1>& near_speed(std::size_t b) {
+  const std::array<double, kMaxJoints + 1>& near_speed(std::size_t b) {
     if (!near_ready[b]) {
       near_ready[b] = 1;
       if (!axes_ready) {
         axes_ready = true;
-        for (std::size_t j = 0; j < kinematics::kDof; ++j) {
+        for (std::size_t j = 0; j < model->joint_count; ++j) {
           const Eigen::Isometry3d& frame = link_poses[static_cast<std::size_t>(model->axis_link[j])];
           axis_origin[j] = frame.translation();
           axis_world[j] = frame.linear() * model->axis_local[j];
@@ -491,8 +495,9 @@ struct CollisionWorkspace::State {
       const Eigen::Vector3d centre = world[b] * shape.inflated->aabb_center;
       const int own = model->bodies[b].joint;
       auto& near = near_speed_from[b];
-      near[kinematics::kDof] = 0;
-      for (int j = kinematics::kDof - 1; j >= 0; --j) {
+      const int n = static_cast<int>(model->joint_count);
+      near[static_cast<std::size_t>(n)] = 0;
+      for (int j = n - 1; j >= 0; --j) {
         const auto uj = static_cast<std::size_t>(j);
         double lever = 0;
         if (j <= own) {
@@ -711,10 +716,10 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
                                       Phase phase, Contact* contact, int* states_checked, SweepHint* hint) {
   State& s = *state_;
   const CollisionModel::Impl& m = *s.model;
-  constexpr int kDof = kinematics::kDof;
-  kinematics::Joints step{};
+  const std::size_t joints = m.joint_count;
+  kinematics::Joints step(joints);
   double largest = 0;
-  for (std::size_t j = 0; j < kDof; ++j) {
+  for (std::size_t j = 0; j < joints; ++j) {
     step[j] = q1[j] - q0[j];
     largest = std::max(largest, std::fabs(step[j]));
   }
@@ -734,13 +739,13 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   // state k/steps, 0 < k < steps, gets the same answer as configuration_free would give it.
   // The contact reported is configuration_free's at the middle state (steps ≥ 4) when that one
   // fails, else the first failing state's first failing pair in configuration_free's order.
-  for (std::size_t j = 0; j < kDof; ++j) s.step_abs[j] = std::fabs(step[j]);
+  for (std::size_t j = 0; j < joints; ++j) s.step_abs[j] = std::fabs(step[j]);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     auto& speed = s.speed_from[b];
     auto& growth = s.growth_from[b];
-    speed[kDof] = 0;
-    growth[kDof] = 0;
-    for (int j = kDof - 1; j >= 0; --j) {
+    speed[joints] = 0;
+    growth[joints] = 0;
+    for (int j = static_cast<int>(joints) - 1; j >= 0; --j) {
       const auto uj = static_cast<std::size_t>(j);
       speed[uj] = speed[uj + 1] + s.step_abs[uj] * s.lever_m[b][uj];
       growth[uj] = growth[uj + 1] + s.step_abs[uj] * speed[uj + 1];
@@ -786,7 +791,7 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
     if (due < steps) bucket[static_cast<std::size_t>(due)].push_back(p);
   };
   int evaluated = 0;
-  kinematics::Joints q;
+  kinematics::Joints q(joints);
   auto fails_at = [&](int k) {
     if (contact) *contact = s.found;
     if (states_checked) *states_checked = evaluated;

@@ -11,6 +11,7 @@
 namespace pipegrasp {
 
 inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kTwoPi = 2.0 * kPi;
 inline constexpr double kStandardGravity = 9.80665;  ///< m/s², the value pipegrasp uses
 inline constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
 inline constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }

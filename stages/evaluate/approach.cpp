@@ -9,12 +9,6 @@
 namespace pipegrasp::evaluate {
 namespace {
 
-double squared_distance(const kinematics::Joints& a, const kinematics::Joints& b) {
-  double sum = 0;
-  for (std::size_t j = 0; j < a.size(); ++j) sum += (a[j] - b[j]) * (a[j] - b[j]);
-  return sum;
-}
-
 std::string millimetres(double metres) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f mm", metres * 1000.0);
@@ -67,9 +61,9 @@ LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collis
     }
     const kinematics::Joints& previous = outward.back();
     int best = 0;
-    double best_distance = squared_distance(ik.q[0], previous);
+    double best_distance = kinematics::squared_distance(ik.q[0], previous);
     for (int c = 1; c < ik.count; ++c) {
-      const double d = squared_distance(ik.q[static_cast<std::size_t>(c)], previous);
+      const double d = kinematics::squared_distance(ik.q[static_cast<std::size_t>(c)], previous);
       if (d < best_distance) {
         best_distance = d;
         best = c;

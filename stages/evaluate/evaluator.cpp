@@ -17,12 +17,6 @@ collision::Phase segment_phase(std::size_t i) {  // segment from waypoint i−1 
   return i == 1 ? collision::Phase::leaving_fixture : collision::Phase::carrying;
 }
 
-double squared_distance(const kinematics::Joints& a, const kinematics::Joints& b) {
-  double sum = 0;
-  for (std::size_t j = 0; j < a.size(); ++j) sum += (a[j] - b[j]) * (a[j] - b[j]);
-  return sum;
-}
-
 enum EdgeStatus : std::uint8_t { kUnknown = 0, kPasses = 1, kFails = 2 };
 
 }  // namespace
@@ -46,6 +40,7 @@ Problem::Problem(const parse::Order& order, const kinematics::Robot& robot,
   std::vector<Eigen::Matrix3d> orientations;
   for (const auto& pose : order.trajectory) orientations.push_back(pose.linear());
   deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));
+  home_ = robot_.zero_configuration();
   for (std::size_t j = 0; j < home_.size(); ++j) {
     const auto& limit = robot_.joints()[j].limit;
     home_[j] = std::clamp(0.0, limit.lower, limit.upper);
@@ -250,7 +245,7 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
   s.feasible = true;
   double o1 = 0, o3 = 0;
   for (std::size_t i = 1; i < chosen.size(); ++i) {
-    o1 += squared_distance(chosen[i], chosen[i - 1]);
+    o1 += kinematics::squared_distance(chosen[i], chosen[i - 1]);
     o3 += force_manipulability(s, chosen[i], s.direction[i]);
   }
   result.score.joint_motion = o1;
@@ -338,7 +333,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
   const auto& w = p.weights();
   double path_cost = 0;
   for (std::size_t i = 1; i < n; ++i) {
-    path_cost += w[0] * squared_distance(chosen[i], chosen[i - 1]) +
+    path_cost += w[0] * kinematics::squared_distance(chosen[i], chosen[i - 1]) +
                  w[2] * force_manipulability(s, chosen[i], s.direction[i]);
   }
   Evaluation result = finish_feasible(s, g, path_cost, chosen, report);
@@ -385,7 +380,7 @@ struct PathCosts {
   }
   double edge(int i, int u, int v) const {
     const auto ui = static_cast<std::size_t>(i);
-    return w[0] * squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
+    return w[0] * kinematics::squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
                                    s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]);
   }
 };

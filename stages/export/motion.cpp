@@ -9,7 +9,6 @@ namespace pipegrasp::exporter {
 namespace {
 
 using kinematics::Joints;
-using kinematics::kDof;
 
 bool finite(const Joints& q) {
   for (double v : q) {
@@ -64,7 +63,7 @@ double segment_duration_s(const kinematics::Robot& robot, const Joints& from, co
                           const MotionSettings& settings) {
   check_settings(settings);
   double longest = settings.min_segment_s;
-  for (std::size_t i = 0; i < kDof; ++i) {
+  for (std::size_t i = 0; i < robot.joint_count(); ++i) {
     const double distance = std::abs(to[i] - from[i]);
     const double v = settings.speed_fraction * robot.joints()[i].limit.max_velocity;
     const double a = v / settings.acceleration_time_s;

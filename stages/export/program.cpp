@@ -36,7 +36,7 @@ double degrees(double rad) noexcept { return rad * (180.0 / std::numbers::pi); }
 namespace {
 
 using kinematics::ControllerConvention;
-using kinematics::kDof;
+using kinematics::kArmJoints;
 using Vendor = ControllerConvention::Vendor;
 
 constexpr std::size_t kMaxNameLength = 24;
@@ -155,8 +155,8 @@ std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const M
   };
   for (std::size_t k = 0; k < motion.moves.size(); ++k) {
     const Move& move = motion.moves[k];
-    kinematics::Joints angle{};
-    for (std::size_t i = 0; i < kDof; ++i) {
+    kinematics::Joints angle(kArmJoints);
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
       const auto& limit = robot.joints()[i].limit;
       // The neutral formats are checked against the URDF limits themselves.
       const double sign = vendor_format ? conv.sign[i] : 1.0;

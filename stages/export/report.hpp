@@ -31,7 +31,7 @@ struct ReportWaypoint {
   int ik_solutions = 0;
   int free_solutions = 0;
   /// Set for feasible grasps: the chosen configuration and its objectives.
-  std::optional<std::array<double, 6>> joints_rad;
+  std::optional<std::vector<double>> joints_rad;
   double max_deformation_mm = 0;
   double force_manipulability = 0;
 };

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/pose.hpp"
+
 namespace pipegrasp::kinematics {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 // Arguments of acos/sqrt that overshoot their domain by less than this (relative) are rounding
 // at the reach boundary and are clamped; larger overshoots mean the pose is out of reach.
 constexpr double kDomainTolerance = 1e-12;
@@ -26,9 +26,10 @@ bool clamp_unit(double& x) {
   return true;
 }
 
-void emit(const AnalyticModel& m, const double (&theta)[kDof], AnalyticSolutions& out) {
-  Joints q;
-  for (int i = 0; i < kDof; ++i) {
+template <typename Model>
+void emit(const Model& m, const double (&theta)[kArmJoints], AnalyticSolutions& out) {
+  ArmJoints q;
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
     q[i] = wrap_to_pi((theta[i] + m.offset[i]) * m.sign[i]);
     if (!std::isfinite(q[i])) return;
   }
@@ -37,7 +38,7 @@ void emit(const AnalyticModel& m, const double (&theta)[kDof], AnalyticSolutions
 
 // ----- OPW ----------------------------------------------------------------------------------
 
-Eigen::Isometry3d opw_forward(const OpwParameters& p, const double (&t)[kDof]) {
+Eigen::Isometry3d forward(const OpwParameters& p, const double (&t)[kArmJoints]) {
   const Eigen::Vector3d u =
       rot_y(t[1]) * (Eigen::Vector3d(0, 0, p.c2) + rot_y(t[2]) * Eigen::Vector3d(p.a2, 0, p.c3));
   const Eigen::Vector3d wrist = rot_z(t[0]) * (Eigen::Vector3d(p.a1, p.b, p.c1) + u);
@@ -48,7 +49,7 @@ Eigen::Isometry3d opw_forward(const OpwParameters& p, const double (&t)[kDof]) {
 }
 
 // Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3).
-void opw_wrist(const AnalyticModel& m, double t1, double t2, double t3, const Eigen::Matrix3d& r,
+void opw_wrist(const OpwModel& m, double t1, double t2, double t3, const Eigen::Matrix3d& r,
                AnalyticSolutions& out) {
   const double c1 = std::cos(t1), s1 = std::sin(t1);
   const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
@@ -65,15 +66,15 @@ void opw_wrist(const AnalyticModel& m, double t1, double t2, double t3, const Ei
   const double c5 = w(2, 2) / norm5, sn5 = s5 / norm5;
   const double t6 =
       std::atan2(-s4 * w(0, 0) + c4 * w(1, 0), c5 * (c4 * w(0, 0) + s4 * w(1, 0)) - sn5 * w(2, 0));
-  const double a[kDof] = {t1, t2, t3, t4, t5, t6};
+  const double a[kArmJoints] = {t1, t2, t3, t4, t5, t6};
   emit(m, a, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
-  const double b[kDof] = {t1, t2, t3, t4 + kPi, -t5, t6 + kPi};
+  const double b[kArmJoints] = {t1, t2, t3, t4 + kPi, -t5, t6 + kPi};
   emit(m, b, out);
 }
 
-void opw_inverse(const AnalyticModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
-  const OpwParameters& p = m.opw;
+void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+  const OpwParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d c = pose.translation() - p.c4 * r.col(2);  // wrist centre
   double n2 = c.x() * c.x() + c.y() * c.y() - p.b * p.b;
@@ -120,7 +121,7 @@ struct UrLink {
   double d, a, cos_alpha, sin_alpha;
 };
 
-std::array<UrLink, kDof> ur_links(const UrParameters& p) {
+std::array<UrLink, kArmJoints> ur_links(const UrParameters& p) {
   return {{{p.d1, 0.0, 0.0, 1.0},
            {0.0, p.a2, 1.0, 0.0},
            {0.0, p.a3, 1.0, 0.0},
@@ -129,10 +130,10 @@ std::array<UrLink, kDof> ur_links(const UrParameters& p) {
            {p.d6, 0.0, 1.0, 0.0}}};
 }
 
-Eigen::Isometry3d ur_forward(const UrParameters& p, const double (&t)[kDof]) {
+Eigen::Isometry3d forward(const UrParameters& p, const double (&t)[kArmJoints]) {
   const auto links = ur_links(p);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < kDof; ++i) {
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
     const UrLink& l = links[i];
     pose = pose * dh(t[i], l.d, l.a, l.cos_alpha, l.sin_alpha);
   }
@@ -164,8 +165,8 @@ double ur_singular_wrist(const UrParameters& p, double s1, double c1, const Eige
   return std::atan2(-z4.dot(r.col(0)), -z4.dot(r.col(1)));
 }
 
-void ur_inverse(const AnalyticModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
-  const UrParameters& p = m.ur;
+void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+  const UrParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d& pos = pose.translation();
   // Origin of frame 5 lies d4 along axis 2 (z1 = (sin θ1, −cos θ1, 0)) from the base z axis.
@@ -201,7 +202,7 @@ void ur_inverse(const AnalyticModel& m, const Eigen::Isometry3d& pose, AnalyticS
       for (const double t3 : {a3, -a3}) {
         const double t2 =
             std::atan2(y, x) - std::atan2(p.a3 * std::sin(t3), p.a2 + p.a3 * std::cos(t3));
-        const double t[kDof] = {t1, t2, t3, t234 - t2 - t3, t5, t6};
+        const double t[kArmJoints] = {t1, t2, t3, t234 - t2 - t3, t5, t6};
         emit(m, t, out);
       }
     }
@@ -217,21 +218,36 @@ double wrap_to_pi(double angle) noexcept {
   return angle;
 }
 
-Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const Joints& q) noexcept {
-  double theta[kDof];
-  for (int i = 0; i < kDof; ++i) theta[i] = model.sign[i] * q[i] - model.offset[i];
-  return model.kind == AnalyticModel::Kind::opw ? opw_forward(model.opw, theta)
-                                                : ur_forward(model.ur, theta);
+Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const ArmJoints& q) noexcept {
+  return std::visit(
+      [&](const auto& m) {
+        double theta[kArmJoints];
+        for (std::size_t i = 0; i < kArmJoints; ++i) theta[i] = m.sign[i] * q[i] - m.offset[i];
+        return forward(m.geometry, theta);
+      },
+      model);
 }
 
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       AnalyticSolutions& out) noexcept {
   out.count = 0;
-  if (model.kind == AnalyticModel::Kind::opw) {
-    opw_inverse(model, base_T_flange, out);
-  } else {
-    ur_inverse(model, base_T_flange, out);
-  }
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out); }, model);
+}
+
+const char* family_name(const AnalyticModel& model) noexcept {
+  struct Name {
+    const char* operator()(const OpwModel&) const noexcept { return "opw"; }
+    const char* operator()(const UrModel&) const noexcept { return "ur"; }
+  };
+  return std::visit(Name{}, model);
+}
+
+const std::array<double, kArmJoints>& model_signs(const AnalyticModel& model) noexcept {
+  return std::visit([](const auto& m) -> const std::array<double, kArmJoints>& { return m.sign; }, model);
+}
+
+const std::array<double, kArmJoints>& model_offsets(const AnalyticModel& model) noexcept {
+  return std::visit([](const auto& m) -> const std::array<double, kArmJoints>& { return m.offset; }, model);
 }
 
 }  // namespace pipegrasp::kinematics

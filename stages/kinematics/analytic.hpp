@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <variant>
 
 #include "kinematics/types.hpp"
 
@@ -28,22 +29,35 @@ struct UrParameters {
   double d1 = 0, a2 = 0, a3 = 0, d4 = 0, d5 = 0, d6 = 0;
 };
 
-struct AnalyticModel {
-  enum class Kind { opw, ur };
-  Kind kind = Kind::opw;
-  OpwParameters opw;
-  UrParameters ur;
-  std::array<double, kDof> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
-  std::array<double, kDof> offset{};                ///< rad
+/// One analytic family: its geometry and the map θ_i = sign_i · q_i − offset_i between the
+/// robot's joint values q and the model's angles θ.
+template <typename Geometry>
+struct ArmModel {
+  Geometry geometry;
+  std::array<double, kArmJoints> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
+  std::array<double, kArmJoints> offset{};                ///< rad
 };
+using OpwModel = ArmModel<OpwParameters>;
+using UrModel = ArmModel<UrParameters>;
+
+/// The closed form of a robot: one alternative per family. A new family is one more
+/// alternative; std::visit makes the compiler list every place that must handle it.
+using AnalyticModel = std::variant<OpwModel, UrModel>;
+
+/// "opw" or "ur", as robot files name the families.
+const char* family_name(const AnalyticModel& model) noexcept;
+
+/// The sign and offset of whichever family `model` holds.
+const std::array<double, kArmJoints>& model_signs(const AnalyticModel& model) noexcept;
+const std::array<double, kArmJoints>& model_offsets(const AnalyticModel& model) noexcept;
 
 /// Pose of the end frame (flange) in the model's base frame for joint values q. Any q is valid.
-Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const Joints& q) noexcept;
+Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const ArmJoints& q) noexcept;
 
 /// The branches of one closed-form solve, before joint limits: at most 8 (4 arm × 2 wrist).
 struct AnalyticSolutions {
   static constexpr int kCapacity = 8;
-  std::array<Joints, kCapacity> q{};
+  std::array<ArmJoints, kCapacity> q{};
   int count = 0;
 };
 

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/pose.hpp"
+
 namespace pipegrasp::kinematics {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 // Solutions this close outside a limit are rounding at the limit and are clamped onto it.
 constexpr double kLimitTolerance = 1e-12;
 // At most this many values 2π apart fit one joint: load refuses ranges wider than 6π.
@@ -19,8 +19,8 @@ double angular_distance(double a, double b) {
   return std::min(d, kTwoPi - d);  // a, b in (−π, π]
 }
 
-bool same_branch(const Joints& a, const Joints& b) {
-  for (std::size_t i = 0; i < kDof; ++i) {
+bool same_branch(const ArmJoints& a, const ArmJoints& b) {
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
     if (angular_distance(a[i], b[i]) > kDuplicateTolerance) return false;
   }
   return true;
@@ -37,7 +37,7 @@ Vector6d pose_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& ac
 }
 
 Joints clamp_to_limits(const Robot& robot, Joints q) {
-  for (std::size_t i = 0; i < kDof; ++i) {
+  for (std::size_t i = 0; i < q.size(); ++i) {
     const JointLimit& lim = robot.joints()[i].limit;
     q[i] = std::clamp(q[i], lim.lower, lim.upper);
   }
@@ -55,10 +55,10 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
   AnalyticSolutions raw;
   analytic_inverse(robot.analytic_model(), base_T_flange, raw);
 
-  Joints distinct[AnalyticSolutions::kCapacity];
+  ArmJoints distinct[AnalyticSolutions::kCapacity];
   int distinct_count = 0;
   for (int s = 0; s < raw.count; ++s) {
-    const Joints& branch = raw.q[static_cast<std::size_t>(s)];
+    const ArmJoints& branch = raw.q[static_cast<std::size_t>(s)];
     bool duplicate = false;
     for (int d = 0; d < distinct_count && !duplicate; ++d)
       duplicate = same_branch(branch, distinct[d]);
@@ -67,10 +67,10 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
 
     // Values of each joint that are this branch's angle plus a whole number of turns and lie
     // within the limits (Descartes #193: dropping them loses reachable configurations).
-    double variants[kDof][kMaxTurnVariants];
-    int variant_count[kDof];
+    double variants[kArmJoints][kMaxTurnVariants];
+    int variant_count[kArmJoints];
     bool reachable = true;
-    for (std::size_t j = 0; j < kDof && reachable; ++j) {
+    for (std::size_t j = 0; j < kArmJoints && reachable; ++j) {
       const JointLimit& lim = robot.joints()[j].limit;
       double value =
           branch[j] + kTwoPi * std::ceil((lim.lower - kLimitTolerance - branch[j]) / kTwoPi);
@@ -83,15 +83,16 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
     }
     if (!reachable) continue;
 
-    int index[kDof] = {0, 0, 0, 0, 0, 0};
+    int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
     for (;;) {
       if (out.count == IkSolutions::kCapacity) {
         out.truncated = true;
         return;
       }
       Joints& q = out.q[static_cast<std::size_t>(out.count++)];
-      for (std::size_t j = 0; j < kDof; ++j) q[j] = variants[j][index[j]];
-      int j = kDof - 1;
+      q = Joints(robot.joint_count());
+      for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = variants[j][index[j]];
+      int j = static_cast<int>(kArmJoints) - 1;
       while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
       if (j < 0) break;
     }
@@ -100,6 +101,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
 
 std::optional<Joints> numeric_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
                                  const Joints& seed, const NumericIkOptions& options) noexcept {
+  if (seed.size() != robot.joint_count()) return std::nullopt;
   for (const double v : seed) {
     if (!std::isfinite(v)) return std::nullopt;
   }
@@ -117,11 +119,12 @@ std::optional<Joints> numeric_ik(const Robot& robot, const Eigen::Isometry3d& wo
         error.tail<3>().norm() <= options.orientation_tolerance) {
       return q;
     }
-    const Eigen::Matrix<double, kDof, kDof> normal =
-        jac.transpose() * jac + damping * Eigen::Matrix<double, kDof, kDof>::Identity();
-    const Eigen::Matrix<double, kDof, 1> step = normal.ldlt().solve(jac.transpose() * error);
+    constexpr int kArm = static_cast<int>(kArmJoints);
+    const Eigen::Matrix<double, kArm, kArm> normal =
+        jac.transpose() * jac + damping * Eigen::Matrix<double, kArm, kArm>::Identity();
+    const Eigen::Matrix<double, kArm, 1> step = normal.ldlt().solve(jac.transpose() * error);
     Joints trial = q;
-    for (std::size_t i = 0; i < kDof; ++i) trial[i] += step[static_cast<Eigen::Index>(i)];
+    for (std::size_t i = 0; i < kArmJoints; ++i) trial[i] += step[static_cast<Eigen::Index>(i)];
     trial = clamp_to_limits(robot, trial);
     const Vector6d trial_error =
         pose_error(world_T_tcp, robot.tcp_pose_and_jacobian(trial, trial_jac));

@@ -21,7 +21,6 @@ namespace pipegrasp::kinematics {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr std::size_t kMaxUrdfBytes = 16u << 20;
 constexpr double kConsistencyTolerance = 1e-9;  // m and rad
 constexpr std::uint64_t kConsistencySeed = 0x5eed'0003'c0ffee11ULL;
@@ -49,26 +48,6 @@ int axis_code(const Eigen::Vector3d& axis) {
   return 0;
 }
 
-// r ← r · Rot(axis, angle), cheap for coordinate axes: only two columns change.
-inline void rotate_columns(Eigen::Matrix3d& r, const Robot::Step& step, double angle) {
-  if (step.axis_code == 0) {
-    r = r * Eigen::AngleAxisd(angle, step.axis).toRotationMatrix();
-    return;
-  }
-  const double a = step.axis_code > 0 ? angle : -angle;
-  const double c = std::cos(a), s = std::sin(a);
-  const int k = std::abs(step.axis_code) - 1;
-  const int i = (k + 1) % 3, j = (k + 2) % 3;  // Rot_k maps e_i → c e_i + s e_j
-  const Eigen::Vector3d ci = r.col(i), cj = r.col(j);
-  r.col(i) = c * ci + s * cj;
-  r.col(j) = c * cj - s * ci;
-}
-
-inline void compose(Eigen::Matrix3d& r, Eigen::Vector3d& p, const Robot::Step& step) {
-  p += r * step.origin.translation();
-  if (!step.pure_translation) r = r * step.origin.linear();
-}
-
 double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }
@@ -77,12 +56,12 @@ std::string format_joints(const Joints& q) {
   std::ostringstream s;
   s.precision(6);
   s << '[';
-  for (int i = 0; i < kDof; ++i) s << (i ? ", " : "") << q[i];
+  for (std::size_t i = 0; i < q.size(); ++i) s << (i ? ", " : "") << q[i];
   s << ']';
   return s.str();
 }
 
-std::string ordinal(int index) {
+std::string ordinal(std::size_t index) {
   static const char* names[] = {"1st", "2nd", "3rd", "4th", "5th", "6th"};
   return names[index];
 }
@@ -254,49 +233,58 @@ CollisionPrimitive read_primitive(const Field& f) {
   return prim;
 }
 
-void read_signs_offsets(const Field& f, std::array<double, kDof>& sign,
-                        std::array<double, kDof>& offset) {
-  for (int i = 0; i < kDof; ++i) {
-    const auto index = static_cast<std::size_t>(i);
+void read_signs_offsets(const Field& f, std::array<double, kArmJoints>& sign,
+                        std::array<double, kArmJoints>& offset) {
+  for (std::size_t index = 0; index < kArmJoints; ++index) {
     sign[index] = static_cast<double>(f["joint_signs"][index].as_int());
     offset[index] = deg_to_rad(f["joint_offsets_deg"][index].as_double());
   }
 }
 
 AnalyticModel read_model(const Field& ik) {
-  AnalyticModel m;
   const std::string kind = ik["model"].as_string();
   const auto mm = [](const Field& f, const char* key) { return f[key].as_double() / 1000.0; };
   if (kind == "opw") {
     if (!ik.has("opw")) ik.fail("model opw needs an 'opw' parameter block");
     if (ik.has("ur")) ik["ur"].fail("model is opw: remove the 'ur' block");
     const Field p = ik["opw"];
-    m.kind = AnalyticModel::Kind::opw;
-    m.opw = {mm(p, "a1_mm"), mm(p, "a2_mm"), mm(p, "b_mm"), mm(p, "c1_mm"),
-             mm(p, "c2_mm"), mm(p, "c3_mm"), mm(p, "c4_mm")};
-    if (!(m.opw.c2 > 0.0)) p["c2_mm"].fail("the upper arm length c2 must be positive");
-    if (!(m.opw.c3 > 0.0)) p["c3_mm"].fail("the forearm length c3 must be positive");
-  } else {
+    OpwModel m;
+    m.geometry = {mm(p, "a1_mm"), mm(p, "a2_mm"), mm(p, "b_mm"), mm(p, "c1_mm"),
+                  mm(p, "c2_mm"), mm(p, "c3_mm"), mm(p, "c4_mm")};
+    if (!(m.geometry.c2 > 0.0)) p["c2_mm"].fail("the upper arm length c2 must be positive");
+    if (!(m.geometry.c3 > 0.0)) p["c3_mm"].fail("the forearm length c3 must be positive");
+    read_signs_offsets(ik, m.sign, m.offset);
+    return m;
+  }
+  if (kind == "ur") {
     if (!ik.has("ur")) ik.fail("model ur needs a 'ur' parameter block");
     if (ik.has("opw")) ik["opw"].fail("model is ur: remove the 'opw' block");
     const Field p = ik["ur"];
-    m.kind = AnalyticModel::Kind::ur;
-    m.ur = {mm(p, "d1_mm"), mm(p, "a2_mm"), mm(p, "a3_mm"),
-            mm(p, "d4_mm"), mm(p, "d5_mm"), mm(p, "d6_mm")};
-    if (m.ur.a2 == 0.0) p["a2_mm"].fail("a2 must not be 0");
-    if (m.ur.a3 == 0.0) p["a3_mm"].fail("a3 must not be 0");
-    if (m.ur.d6 == 0.0) p["d6_mm"].fail("d6 must not be 0");
+    UrModel m;
+    m.geometry = {mm(p, "d1_mm"), mm(p, "a2_mm"), mm(p, "a3_mm"),
+                  mm(p, "d4_mm"), mm(p, "d5_mm"), mm(p, "d6_mm")};
+    if (m.geometry.a2 == 0.0) p["a2_mm"].fail("a2 must not be 0");
+    if (m.geometry.a3 == 0.0) p["a3_mm"].fail("a3 must not be 0");
+    if (m.geometry.d6 == 0.0) p["d6_mm"].fail("d6 must not be 0");
+    read_signs_offsets(ik, m.sign, m.offset);
+    return m;
   }
-  read_signs_offsets(ik, m.sign, m.offset);
-  return m;
+  ik["model"].fail("expected one of opw, ur, got '" + kind + "'");
 }
 
 ControllerConvention read_controller(const Field& c) {
   ControllerConvention conv;
-  const std::string vendor = c["vendor"].as_string();
-  conv.vendor = vendor == "abb"    ? ControllerConvention::Vendor::abb
-                : vendor == "kuka" ? ControllerConvention::Vendor::kuka
-                                   : ControllerConvention::Vendor::ur;
+  const Field vendor = c["vendor"];
+  const std::string name = vendor.as_string();
+  if (name == "abb") {
+    conv.vendor = ControllerConvention::Vendor::abb;
+  } else if (name == "kuka") {
+    conv.vendor = ControllerConvention::Vendor::kuka;
+  } else if (name == "ur") {
+    conv.vendor = ControllerConvention::Vendor::ur;
+  } else {
+    vendor.fail("expected one of abb, kuka, ur, got '" + name + "'");
+  }
   read_signs_offsets(c, conv.sign, conv.offset);
   conv.gripper_output = static_cast<int>(c["gripper_output"].as_int());
   return conv;
@@ -304,9 +292,8 @@ ControllerConvention read_controller(const Field& c) {
 
 // Spatial twist (ω, v at the base origin) of joint i at q, by central differences of `fk`.
 template <typename Fk>
-Eigen::Matrix<double, 6, 1> numeric_twist(const Fk& fk, Joints q, int i) {
+Eigen::Matrix<double, 6, 1> numeric_twist(const Fk& fk, Joints q, std::size_t index) {
   constexpr double h = 1e-6;
-  const auto index = static_cast<std::size_t>(i);
   const double q0 = q[index];
   q[index] = q0 + h;
   const Eigen::Isometry3d plus = fk(q);
@@ -384,7 +371,7 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
           urdf, joint->name,
           "joint '" + joint->name + "' is a mimic joint; the chain needs six independent joints");
     if (joint->type == urdf::Joint::REVOLUTE) {
-      if (moving == kDof) {
+      if (moving == static_cast<int>(kArmJoints)) {
         urdf_fail(urdf, joint->name,
                   "the chain " + base_name + " → " + tip_name +
                       " has more than six moving joints; pipegrasp needs a 6-axis arm");
@@ -412,7 +399,7 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
       if (!(info.limit.max_velocity > 0.0)) {
         urdf_fail(urdf, joint->name, "joint '" + joint->name + "' needs a positive velocity limit");
       }
-      robot.joints_[static_cast<std::size_t>(moving)] = std::move(info);
+      robot.joints_.push_back(std::move(info));
       ++moving;
     } else if (joint->type != urdf::Joint::FIXED) {
       urdf_fail(urdf, joint->name,
@@ -421,7 +408,7 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
     }
     robot.steps_.push_back(step);
   }
-  if (moving != kDof) {
+  if (moving != static_cast<int>(kArmJoints)) {
     tip_field.fail("the chain " + base_name + " → " + tip_name + " in " + urdf.display + " has " +
                    std::to_string(moving) + " moving joints; pipegrasp needs a 6-axis arm");
   }
@@ -455,26 +442,25 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
   std::mt19937_64 rng(kConsistencySeed);
   const int samples = std::max(200, options.consistency_samples);
   for (int s = 0; s < samples; ++s) {
-    Joints q{};
-    for (int i = 0; s > 0 && i < kDof; ++i) {  // sample 0 is the zero configuration
-      const JointLimit& lim = robot.joints_[static_cast<std::size_t>(i)].limit;
-      q[static_cast<std::size_t>(i)] =
-          std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
+    Joints q = robot.zero_configuration();
+    for (std::size_t i = 0; s > 0 && i < kArmJoints; ++i) {  // sample 0 is the zero configuration
+      const JointLimit& lim = robot.joints_[i].limit;
+      q[i] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
     }
     const Eigen::Isometry3d chain = robot.chain_pose(q) * robot.flange_T_tcp_;
-    const Eigen::Isometry3d analytic = analytic_forward(robot.model_, q) * robot.flange_T_tcp_;
+    const Eigen::Isometry3d analytic = analytic_forward(robot.model_, q.arm()) * robot.flange_T_tcp_;
     const double dp = (chain.translation() - analytic.translation()).norm();
     const double dr = rotation_angle(chain.linear(), analytic.linear());
     if (dp <= kConsistencyTolerance && dr <= kConsistencyTolerance) continue;
 
     const auto chain_fk = [&](const Joints& x) { return robot.chain_pose(x); };
-    const auto model_fk = [&](const Joints& x) { return analytic_forward(robot.model_, x); };
+    const auto model_fk = [&](const Joints& x) { return analytic_forward(robot.model_, x.arm()); };
     std::string where = "the fixed transform to tip link '" + tip_name + "' (c4 / flange)";
-    for (int i = 0; i < kDof; ++i) {
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
       const auto difference =
           (numeric_twist(chain_fk, q, i) - numeric_twist(model_fk, q, i)).norm();
       if (difference > 1e-6) {
-        where = "joint '" + robot.joints_[static_cast<std::size_t>(i)].name + "' (" + ordinal(i) +
+        where = "joint '" + robot.joints_[i].name + "' (" + ordinal(i) +
                 " joint): its axis differs";
         break;
       }
@@ -519,10 +505,29 @@ void Robot::rebuild_fast_path() {
 // ----- queries -----------------------------------------------------------------------------------
 
 bool Robot::within_limits(const Joints& q) const noexcept {
-  for (std::size_t i = 0; i < kDof; ++i) {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
     if (!(q[i] >= joints_[i].limit.lower && q[i] <= joints_[i].limit.upper)) return false;
   }
   return true;
+}
+
+void Robot::rotate_columns(Eigen::Matrix3d& r, const Step& step, double angle) noexcept {
+  if (step.axis_code == 0) {
+    r = r * Eigen::AngleAxisd(angle, step.axis).toRotationMatrix();
+    return;
+  }
+  const double a = step.axis_code > 0 ? angle : -angle;
+  const double c = std::cos(a), s = std::sin(a);
+  const int k = std::abs(step.axis_code) - 1;
+  const int i = (k + 1) % 3, j = (k + 2) % 3;  // Rot_k maps e_i → c e_i + s e_j
+  const Eigen::Vector3d ci = r.col(i), cj = r.col(j);
+  r.col(i) = c * ci + s * cj;
+  r.col(j) = c * cj - s * ci;
+}
+
+void Robot::compose(Eigen::Matrix3d& r, Eigen::Vector3d& p, const Step& step) noexcept {
+  p += r * step.origin.translation();
+  if (!step.pure_translation) r = r * step.origin.linear();
 }
 
 template <bool kWithJacobian>
@@ -531,8 +536,8 @@ Eigen::Isometry3d Robot::evaluate(const Joints& q, const Eigen::Isometry3d& star
                                   Jacobian* jacobian) const noexcept {
   Eigen::Matrix3d r = start_T_joint0.linear();
   Eigen::Vector3d p = start_T_joint0.translation();
-  [[maybe_unused]] Eigen::Vector3d axes[kDof], points[kDof];
-  for (std::size_t i = 0; i < kDof; ++i) {
+  [[maybe_unused]] Eigen::Vector3d axes[kArmJoints], points[kArmJoints];
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
     const Step& step = moving_[i];
     if (i > 0) compose(r, p, step);
     if constexpr (kWithJacobian) {
@@ -547,9 +552,10 @@ Eigen::Isometry3d Robot::evaluate(const Joints& q, const Eigen::Isometry3d& star
   end.translation() = p + r * last_T_end.translation();
   end.linear() = r * last_T_end.linear();
   if constexpr (kWithJacobian) {
-    for (int i = 0; i < kDof; ++i) {
-      jacobian->template block<3, 1>(0, i) = axes[i].cross(end.translation() - points[i]);
-      jacobian->template block<3, 1>(3, i) = axes[i];
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
+      const auto column = static_cast<Eigen::Index>(i);
+      jacobian->template block<3, 1>(0, column) = axes[i].cross(end.translation() - points[i]);
+      jacobian->template block<3, 1>(3, column) = axes[i];
     }
   }
   return end;

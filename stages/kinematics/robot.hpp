@@ -55,8 +55,14 @@ class Robot {
   const std::filesystem::path& file() const noexcept { return file_; }
   const std::filesystem::path& urdf_file() const noexcept { return urdf_file_; }
 
-  /// The six moving joints, base to tip, with names and limits from the URDF.
-  const std::array<JointInfo, kDof>& joints() const noexcept { return joints_; }
+  /// The number of joints of a configuration (Joints::size()): the arm's six, then any
+  /// external axes.
+  std::size_t joint_count() const noexcept { return joints_.size(); }
+  /// Every joint in configuration order, with names and limits: the arm's six moving joints
+  /// base to tip, from the URDF, then any external axes.
+  const std::vector<JointInfo>& joints() const noexcept { return joints_; }
+  /// The configuration with every joint at 0 (not necessarily within the limits).
+  Joints zero_configuration() const noexcept { return Joints(joints_.size()); }
   /// The links of the base→tip chain in order: links().front() is the base link,
   /// links().back() the tip (flange) link. Includes links joined by fixed joints.
   const std::vector<LinkInfo>& links() const noexcept { return links_; }
@@ -70,7 +76,8 @@ class Robot {
   const AnalyticModel& analytic_model() const noexcept { return model_; }
   const ControllerConvention& controller() const noexcept { return controller_; }
 
-  /// True when every joint value lies within its URDF limits (inclusive, exact).
+  /// True when every joint value lies within its URDF limits (inclusive, exact). Expects
+  /// q.size() == joint_count(), as every query below does.
   bool within_limits(const Joints& q) const noexcept;
 
   /// world_T_tcp for configuration q (any finite q; limits are not checked).
@@ -90,7 +97,9 @@ class Robot {
   /// out.size() == links().size(); writes min(out.size(), links().size()) poses.
   void link_poses(const Joints& q, std::span<Eigen::Isometry3d> out) const noexcept;
 
-  /// Internal chain representation; public so that the .cpp's helpers can name it.
+
+ private:
+  // One joint of the URDF chain (fixed or moving).
   struct Step {
     Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent link → joint frame
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, joint frame
@@ -98,8 +107,11 @@ class Robot {
     int axis_code = 0;              ///< ±1, ±2, ±3 for ±x, ±y, ±z; 0 for any other direction
     bool pure_translation = false;  ///< origin has an identity rotation
   };
+  // r ← r · Rot(axis, angle), cheap for coordinate axes: only two columns change.
+  static void rotate_columns(Eigen::Matrix3d& r, const Step& step, double angle) noexcept;
+  // (r, p) ← (r, p) · step.origin.
+  static void compose(Eigen::Matrix3d& r, Eigen::Vector3d& p, const Step& step) noexcept;
 
- private:
   Robot() = default;
   void rebuild_fast_path();
   template <bool kWithJacobian>
@@ -109,7 +121,7 @@ class Robot {
 
   std::string name_;
   std::filesystem::path file_, urdf_file_;
-  std::array<JointInfo, kDof> joints_;
+  std::vector<JointInfo> joints_;
   std::vector<LinkInfo> links_;
   std::vector<Step> steps_;  ///< steps_[k] leads from links_[k] to links_[k + 1]
   std::vector<CollisionPrimitive> gripper_;
@@ -121,7 +133,7 @@ class Robot {
   ControllerConvention controller_;
 
   // Fast path: the chain folded into one fixed transform before each moving joint.
-  std::array<Step, kDof> moving_;  ///< origin: previous joint frame → this one (unused for 0)
+  std::array<Step, kArmJoints> moving_;  ///< origin: previous joint frame → this one (unused for 0)
   Eigen::Isometry3d base_T_joint0_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_joint0_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_T_flange_ = Eigen::Isometry3d::Identity();

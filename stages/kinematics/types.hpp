@@ -2,23 +2,96 @@
 // Value types shared by the kinematics stage. All quantities are SI: metres, radians, seconds.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <cassert>
+#include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 namespace pipegrasp::kinematics {
 
-/// Every robot pipegrasp handles is a serial 6-axis arm.
-inline constexpr int kDof = 6;
+/// Every analytic family pipegrasp handles is a serial 6-axis arm: joints 0–5 of a robot are
+/// its arm. A robot may carry more joints after them (external axes such as a rail), so the
+/// number of joints is the robot's (Robot::joint_count()), never this constant.
+inline constexpr std::size_t kArmJoints = 6;
 
-/// A robot configuration: the six joint values of the URDF chain, base to tip, in radians.
-/// These are the URDF's (= ROS-Industrial's) joint values; the analytic models and the robot
-/// controllers each have their own convention, converted by sign and offset where they are used.
-using Joints = std::array<double, kDof>;
+/// The arm's six joint values, base to tip (rad): what the closed forms solve for.
+using ArmJoints = std::array<double, kArmJoints>;
 
-/// Geometric Jacobian at the TCP in the world frame: rows 0–2 are the linear velocity of the TCP
-/// point (m/s per rad/s), rows 3–5 the angular velocity (rad/s per rad/s), column i joint i.
-using Jacobian = Eigen::Matrix<double, 6, kDof>;
+/// A robot configuration: one value per joint of the robot, the arm's six first (indices 0–5,
+/// the URDF chain's revolute joints base to tip, rad), then its external axes. These are the
+/// URDF's (= ROS-Industrial's) joint values; the analytic models and the robot controllers each
+/// have their own convention, converted by sign and offset where they are used.
+///
+/// The capacity is fixed so that IK buffers and the search's layers never allocate; size() is
+/// the robot's joint count. Values past size() are never read.
+class Joints {
+ public:
+  static constexpr std::size_t kCapacity = 8;
+
+  /// No joints.
+  constexpr Joints() noexcept = default;
+  /// `count` joints, all 0.
+  constexpr explicit Joints(std::size_t count) noexcept : count_(count) { assert(count <= kCapacity); }
+  /// The values given, in order.
+  constexpr Joints(std::initializer_list<double> values) noexcept : count_(values.size()) {
+    assert(values.size() <= kCapacity);
+    std::copy(values.begin(), values.end(), value_.begin());
+  }
+  /// The arm's values, and `count` − 6 external axes at 0.
+  static Joints of_arm(const ArmJoints& arm, std::size_t count = kArmJoints) noexcept {
+    Joints q(count);
+    std::copy(arm.begin(), arm.end(), q.value_.begin());
+    return q;
+  }
+
+  constexpr std::size_t size() const noexcept { return count_; }
+  constexpr bool empty() const noexcept { return count_ == 0; }
+  constexpr double& operator[](std::size_t i) noexcept {
+    assert(i < count_);
+    return value_[i];
+  }
+  constexpr double operator[](std::size_t i) const noexcept {
+    assert(i < count_);
+    return value_[i];
+  }
+  constexpr double* data() noexcept { return value_.data(); }
+  constexpr const double* data() const noexcept { return value_.data(); }
+  constexpr double* begin() noexcept { return value_.data(); }
+  constexpr double* end() noexcept { return value_.data() + count_; }
+  constexpr const double* begin() const noexcept { return value_.data(); }
+  constexpr const double* end() const noexcept { return value_.data() + count_; }
+  /// The arm's six values (size() ≥ 6).
+  ArmJoints arm() const noexcept {
+    assert(count_ >= kArmJoints);
+    ArmJoints a;
+    std::copy(value_.begin(), value_.begin() + kArmJoints, a.begin());
+    return a;
+  }
+
+  friend constexpr bool operator==(const Joints& a, const Joints& b) noexcept {
+    return a.count_ == b.count_ && std::equal(a.begin(), a.end(), b.begin());
+  }
+
+ private:
+  std::array<double, kCapacity> value_{};
+  std::size_t count_ = 0;
+};
+
+/// Σ_j (a_j − b_j)², joint by joint in index order (a.size() == b.size()).
+inline double squared_distance(const Joints& a, const Joints& b) noexcept {
+  assert(a.size() == b.size());
+  double sum = 0;
+  for (std::size_t j = 0; j < a.size(); ++j) sum += (a[j] - b[j]) * (a[j] - b[j]);
+  return sum;
+}
+
+/// Geometric Jacobian of the arm at the TCP in the world frame: rows 0–2 are the linear
+/// velocity of the TCP point (m/s per rad/s), rows 3–5 the angular velocity (rad/s per rad/s),
+/// column i arm joint i.
+using Jacobian = Eigen::Matrix<double, 6, static_cast<int>(kArmJoints)>;
 
 /// Limits of one joint, from the URDF.
 struct JointLimit {
@@ -42,7 +115,7 @@ struct CollisionPrimitive {
 struct LinkInfo {
   std::string name;
   std::vector<CollisionPrimitive> collision;  ///< poses in this link's frame; may be empty
-  int joint = -1;  ///< index (0–5) of the last moving joint at or before this link; −1 for links
+  int joint = -1;  ///< index of the last moving joint at or before this link; −1 for links
                    ///< that do not move with any joint (the base and anything fixed to it)
 };
 
@@ -52,13 +125,13 @@ struct JointInfo {
   JointLimit limit;
 };
 
-/// How the robot controller numbers its joints, for the exporters only:
+/// How the robot controller numbers the arm's joints, for the exporters only:
 /// controller_angle_i = sign_i · q_i + offset_i (radians; exporters convert units).
 struct ControllerConvention {
   enum class Vendor { abb, kuka, ur };
   Vendor vendor = Vendor::abb;
-  std::array<double, kDof> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
-  std::array<double, kDof> offset{};                ///< rad
+  std::array<double, kArmJoints> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
+  std::array<double, kArmJoints> offset{};                ///< rad
   int gripper_output = 0;  ///< controller digital output that closes the gripper
 };
 

@@ -79,7 +79,7 @@ inline kinematics::Joints some_solution(const kinematics::Robot& robot, const Ei
   kinematics::IkSolutions solutions;
   kinematics::solve_ik(robot, pose, solutions);
   EXPECT_GT(solutions.count, 0) << "unreachable test pose " << pose.translation().transpose();
-  return solutions.count > 0 ? solutions.q[0] : kinematics::Joints{};
+  return solutions.count > 0 ? solutions.q[0] : robot.zero_configuration();
 }
 
 /// A cell holding only a far-away fixture and the given obstacle lines (YAML list items).

@@ -319,7 +319,7 @@ TEST(SegmentCheck, EqualsCheckingEveryInteriorState) {
     for (std::size_t j = 0; j < q1.size(); ++j) largest = std::max(largest, std::fabs(q1[j] - q0[j]));
     const int steps = std::max(1, static_cast<int>(std::ceil(largest / default_settings().max_joint_step_rad - 1e-12)));
     auto state = [&](int k) {
-      kinematics::Joints q;
+      kinematics::Joints q(q0.size());
       for (std::size_t j = 0; j < q.size(); ++j) q[j] = q0[j] + (q1[j] - q0[j]) * (static_cast<double>(k) / steps);
       return q;
     };

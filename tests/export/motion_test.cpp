@@ -91,7 +91,7 @@ TEST(ExportMotion, SegmentDurationFollowsTheTrapezoid) {
 TEST(ExportMotion, RefusesBadSettingsAndPlans) {
   const auto& r = robot("ur10e");
   MotionPlan plan;
-  plan.path = {Joints{}, Joints{0.1, 0, 0, 0, 0, 0}};
+  plan.path = {r.zero_configuration(), Joints{0.1, 0, 0, 0, 0, 0}};
   plan.retreat = {Joints{0.2, 0, 0, 0, 0, 0}};
   EXPECT_NO_THROW(build_motion(r, plan));
 

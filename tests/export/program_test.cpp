@@ -78,7 +78,7 @@ void check_read_back(const Robot& r, const Motion& motion, const std::string& fo
     SCOPED_TRACE("move " + std::to_string(k));
     const Move& move = motion.moves[k];
     const ReadMove& read = program.moves[k];
-    Joints q{};
+    Joints q(6);
     for (std::size_t i = 0; i < 6; ++i) {
       const double sign = vendor ? conv.sign[i] : 1.0;
       const double offset = vendor ? conv.offset[i] : 0.0;

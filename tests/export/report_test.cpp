@@ -38,7 +38,7 @@ ReportData feasible_data() {
     w.status = "ok";
     w.ik_solutions = 8;
     w.free_solutions = 4;
-    w.joints_rad = std::array<double, 6>{0.1 * i, -0.2, 0.3, 0.0, 0.5, -0.1 * i};
+    w.joints_rad = std::vector<double>{0.1 * i, -0.2, 0.3, 0.0, 0.5, -0.1 * i};
     w.max_deformation_mm = i == 0 ? 0.0 : 0.1 * i;
     w.force_manipulability = i == 0 ? 0.0 : 1.0 + 0.1 * i;
     d.waypoints.push_back(w);

@@ -17,19 +17,19 @@ void expect_round_trip(const AnalyticModel& m, int expected_branches, const char
   std::uniform_real_distribution<double> angle(-kPi, kPi);
   int with_all_branches = 0;
   for (int n = 0; n < 5000; ++n) {
-    Joints q;
+    ArmJoints q;
     for (double& v : q) v = angle(rng);
     const Eigen::Isometry3d pose = analytic_forward(m, q);
     AnalyticSolutions sols;
     analytic_inverse(m, pose, sols);
     bool found = false;
     for (int s = 0; s < sols.count; ++s) {
-      const Joints& x = sols.q[static_cast<std::size_t>(s)];
+      const ArmJoints& x = sols.q[static_cast<std::size_t>(s)];
       const Eigen::Isometry3d reached = analytic_forward(m, x);
       ASSERT_LE(test::position_error(reached, pose), 1e-9) << what;
       ASSERT_LE(test::rotation_error(reached, pose), 1e-9) << what;
       double d = 0;
-      for (std::size_t i = 0; i < kDof; ++i) d = std::max(d, std::fabs(wrap_to_pi(x[i] - q[i])));
+      for (std::size_t i = 0; i < kArmJoints; ++i) d = std::max(d, std::fabs(wrap_to_pi(x[i] - q[i])));
       found = found || d < 1e-6;
     }
     EXPECT_TRUE(found) << what << " q = " << test::to_string(q);
@@ -39,18 +39,16 @@ void expect_round_trip(const AnalyticModel& m, int expected_branches, const char
 }
 
 TEST(kinematics, OpwWithLateralOffsetRoundTrip) {
-  AnalyticModel m;
-  m.kind = AnalyticModel::Kind::opw;
-  m.opw = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
+  OpwModel m;
+  m.geometry = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
   m.sign = {1, -1, 1, -1, 1, 1};
   m.offset = {0.2, -kPi / 2, 0.0, 0.1, 0.0, -0.3};
   expect_round_trip(m, 8, "opw with b");
 }
 
 TEST(kinematics, UrClosedFormRoundTrip) {
-  AnalyticModel m;
-  m.kind = AnalyticModel::Kind::ur;
-  m.ur = {0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655};
+  UrModel m;
+  m.geometry = {0.1807, -0.6127, -0.57155, 0.17415, 0.11985, 0.11655};
   expect_round_trip(m, 8, "ur10e");
 }
 
@@ -60,16 +58,18 @@ TEST(kinematics, GenericPoseOfOpwRobotsHasEightBranches) {
     const AnalyticModel& m = r.analytic_model();
     // A pose in the middle of the workspace, wrist centre near the base so that both shoulder
     // branches reach it, and the wrist well away from θ5 = 0.
-    Joints q{};
-    const double theta[kDof] = {0.3, -0.6, 1.8, 0.4, 0.8, -0.5};
-    for (std::size_t i = 0; i < kDof; ++i) q[i] = (theta[i] + m.offset[i]) * m.sign[i];
+    ArmJoints q{};
+    const double theta[kArmJoints] = {0.3, -0.6, 1.8, 0.4, 0.8, -0.5};
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
+      q[i] = (theta[i] + model_offsets(m)[i]) * model_signs(m)[i];
+    }
     AnalyticSolutions sols;
     analytic_inverse(m, analytic_forward(m, q), sols);
     EXPECT_EQ(sols.count, 8) << name;
     for (int a = 0; a < sols.count; ++a) {
       for (int b = a + 1; b < sols.count; ++b) {
         double d = 0;
-        for (std::size_t i = 0; i < kDof; ++i) {
+        for (std::size_t i = 0; i < kArmJoints; ++i) {
           d = std::max(d, std::fabs(wrap_to_pi(sols.q[static_cast<std::size_t>(a)][i] -
                                                sols.q[static_cast<std::size_t>(b)][i])));
         }

@@ -40,7 +40,7 @@ class IkTest : public ::testing::TestWithParam<std::string> {
   // The configuration with θ_i = theta for joint i (model angle), others from q.
   Joints with_model_angle(Joints q, std::size_t i, double theta) const {
     const AnalyticModel& m = robot().analytic_model();
-    q[i] = (theta + m.offset[i]) * m.sign[i];
+    q[i] = (theta + model_offsets(m)[i]) * model_signs(m)[i];
     return q;
   }
 
@@ -73,7 +73,7 @@ TEST_P(IkTest, RoundTripOverTenThousandConfigurations) {
                         << " for q = " << test::to_string(q);
       }
       double distance = 0.0;
-      for (std::size_t i = 0; i < kDof; ++i) distance = std::max(distance, std::fabs(x[i] - q[i]));
+      for (std::size_t i = 0; i < kArmJoints; ++i) distance = std::max(distance, std::fabs(x[i] - q[i]));
       found = found || distance < 1e-6;
     }
     if (!found && missing++ == 0)
@@ -93,7 +93,7 @@ TEST_P(IkTest, VariantsOfWideJointsAreAllReturned) {
   // same pose (the Descartes #193 regression).
   const Robot& r = robot();
   std::mt19937_64 rng(21);
-  for (std::size_t j = 0; j < kDof; ++j) {
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
     const JointLimit& lim = r.joints()[j].limit;
     if (lim.upper - lim.lower <= 2 * kPi) continue;
     Joints q = test::random_joints(r, rng);
@@ -105,7 +105,7 @@ TEST_P(IkTest, VariantsOfWideJointsAreAllReturned) {
     int hits = 0;
     for (int s = 0; s < solutions_->count; ++s) {
       double d0 = 0, d1 = 0;
-      for (std::size_t i = 0; i < kDof; ++i) {
+      for (std::size_t i = 0; i < kArmJoints; ++i) {
         d0 = std::max(d0, std::fabs(solutions_->q[static_cast<std::size_t>(s)][i] - q[i]));
         d1 = std::max(d1, std::fabs(solutions_->q[static_cast<std::size_t>(s)][i] - shifted[i]));
       }
@@ -132,13 +132,13 @@ TEST_P(IkTest, ElbowSingularityAndReachBoundary) {
   const AnalyticModel& m = r.analytic_model();
   // Stretched arm: θ3 + ψ3 = 0 (OPW) or θ3 = 0 (UR). Checked before joint limits, on the
   // analytic model itself, because the shipped limits exclude the stretched arm for some robots.
-  const double stretched =
-      m.kind == AnalyticModel::Kind::opw ? -std::atan2(m.opw.a2, m.opw.c3) : 0.0;
+  const OpwModel* opw = std::get_if<OpwModel>(&m);
+  const double stretched = opw ? -std::atan2(opw->geometry.a2, opw->geometry.c3) : 0.0;
   std::mt19937_64 rng(23);
   for (const double delta : {0.0, 1e-9, -1e-9, 1e-7}) {
     for (int n = 0; n < 200; ++n) {
       const Joints q = with_model_angle(test::random_joints(r, rng), 2, stretched + delta);
-      const Eigen::Isometry3d flange = analytic_forward(m, q);
+      const Eigen::Isometry3d flange = analytic_forward(m, q.arm());
       AnalyticSolutions raw;
       analytic_inverse(m, flange, raw);
       EXPECT_GE(raw.count, 1);
@@ -149,11 +149,12 @@ TEST_P(IkTest, ElbowSingularityAndReachBoundary) {
         EXPECT_LE(test::rotation_error(reached, flange), kTolerance);
       }
       // Pushed beyond the reach boundary, away from the base: out of reach, no solutions.
-      if (delta == 0.0 && m.kind == AnalyticModel::Kind::opw) {
-        const Eigen::Vector3d wrist = flange.translation() - m.opw.c4 * flange.linear().col(2);
-        const double t1 = m.sign[0] * q[0] - m.offset[0];
+      if (delta == 0.0 && opw) {
+        const OpwParameters& p = opw->geometry;
+        const Eigen::Vector3d wrist = flange.translation() - p.c4 * flange.linear().col(2);
+        const double t1 = opw->sign[0] * q[0] - opw->offset[0];
         const Eigen::Vector3d shoulder = Eigen::AngleAxisd(t1, Eigen::Vector3d::UnitZ()) *
-                                         Eigen::Vector3d(m.opw.a1, m.opw.b, m.opw.c1);
+                                         Eigen::Vector3d(p.a1, p.b, p.c1);
         const Eigen::Vector3d out = (wrist - shoulder).normalized();
         for (const double push : {1e-6, 1e-3, 0.1}) {
           Eigen::Isometry3d beyond = flange;
@@ -182,16 +183,17 @@ TEST_P(IkTest, ShoulderSingularity) {
     (void)rng;
     Eigen::Vector3d wrist;
     double tip_offset;
-    if (m.kind == AnalyticModel::Kind::opw) {
-      const double height =
-          m.opw.c1 + std::uniform_real_distribution<double>(-0.3, 0.6)(rng) * m.opw.c2;
+    if (const OpwModel* opw = std::get_if<OpwModel>(&m)) {
+      const OpwParameters& p = opw->geometry;
+      const double height = p.c1 + std::uniform_real_distribution<double>(-0.3, 0.6)(rng) * p.c2;
       wrist << 0.0, 0.0, height;
-      tip_offset = m.opw.c4;
+      tip_offset = p.c4;
     } else {
+      const UrParameters& p = std::get<UrModel>(m).geometry;
       const double phi = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
-      wrist << m.ur.d4 * std::cos(phi), m.ur.d4 * std::sin(phi),
+      wrist << p.d4 * std::cos(phi), p.d4 * std::sin(phi),
           std::uniform_real_distribution<double>(-0.5, 0.8)(rng);
-      tip_offset = m.ur.d6;
+      tip_offset = p.d6;
     }
     Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
     flange.linear() = rot;
@@ -215,7 +217,7 @@ TEST_P(IkTest, UnreachablePoseHasNoSolutions) {
   solve_ik(r, far, *solutions_);
   EXPECT_EQ(solutions_->count, 0);
   EXPECT_FALSE(solutions_->truncated);
-  EXPECT_FALSE(numeric_ik(r, far, Joints{}).has_value());
+  EXPECT_FALSE(numeric_ik(r, far, r.zero_configuration()).has_value());
 }
 
 TEST_P(IkTest, NumericIkReachesPoseFromNearbySeed) {

@@ -17,7 +17,9 @@ using test::shipped;
 TEST(kinematics, ShippedRobotsLoad) {
   const Robot& abb = shipped("abb_irb2400_10");
   EXPECT_EQ(abb.name(), "abb_irb2400_10");
-  EXPECT_EQ(abb.analytic_model().kind, AnalyticModel::Kind::opw);
+  EXPECT_TRUE(std::holds_alternative<OpwModel>(abb.analytic_model()));
+  EXPECT_STREQ(family_name(abb.analytic_model()), "opw");
+  EXPECT_EQ(abb.joint_count(), 6u);
   EXPECT_EQ(abb.joints()[0].name, "joint_1");
   EXPECT_EQ(abb.joints()[5].name, "joint_6");
   EXPECT_NEAR(abb.joints()[5].limit.upper, 400.0 * kPi / 180.0, 1e-12);
@@ -39,12 +41,13 @@ TEST(kinematics, ShippedRobotsLoad) {
   EXPECT_NEAR(abb.flange_T_tcp().translation().z(), 0.165, 1e-15);
 
   const Robot& kuka = shipped("kuka_kr6_r700_sixx");
-  EXPECT_EQ(kuka.analytic_model().sign[0], -1.0);
-  EXPECT_NEAR(kuka.analytic_model().offset[1], -kPi / 2, 1e-15);
+  EXPECT_EQ(model_signs(kuka.analytic_model())[0], -1.0);
+  EXPECT_NEAR(model_offsets(kuka.analytic_model())[1], -kPi / 2, 1e-15);
   EXPECT_EQ(kuka.controller().vendor, ControllerConvention::Vendor::kuka);
 
   const Robot& ur = shipped("ur10e");
-  EXPECT_EQ(ur.analytic_model().kind, AnalyticModel::Kind::ur);
+  EXPECT_TRUE(std::holds_alternative<UrModel>(ur.analytic_model()));
+  EXPECT_STREQ(family_name(ur.analytic_model()), "ur");
   EXPECT_EQ(ur.joints()[2].name, "elbow_joint");
   EXPECT_EQ(ur.controller().vendor, ControllerConvention::Vendor::ur);
 }
@@ -53,7 +56,7 @@ TEST(kinematics, ZeroConfigurationOfTheAbbIsTheDataSheetPose) {
   // Flange at x = a1 + c3 + c4 = 0.94 m, z = c1 + c2 − a2 = 1.455 m above the base, pointing
   // forward; the robot hangs upside down, so in the world it is 1.455 m below the mount.
   const Robot& abb = shipped("abb_irb2400_10");
-  const Eigen::Isometry3d flange = abb.flange_pose(Joints{});
+  const Eigen::Isometry3d flange = abb.flange_pose(abb.zero_configuration());
   EXPECT_NEAR(flange.translation().x(), 0.94, 1e-12);
   EXPECT_NEAR(flange.translation().y(), 0.0, 1e-12);
   EXPECT_NEAR(flange.translation().z(), -1.455, 1e-12);
@@ -95,7 +98,7 @@ TEST_P(RobotTest, ChainAgreesWithAnalyticModel) {
   std::mt19937_64 rng(12);
   for (int n = 0; n < 1000; ++n) {
     const Joints q = test::random_joints(r, rng);
-    const Eigen::Isometry3d a = analytic_forward(r.analytic_model(), q), c = r.chain_pose(q);
+    const Eigen::Isometry3d a = analytic_forward(r.analytic_model(), q.arm()), c = r.chain_pose(q);
     ASSERT_LT(test::position_error(a, c), 1e-12) << test::to_string(q);
     ASSERT_LT(test::rotation_error(a, c), 1e-12) << test::to_string(q);
   }
@@ -114,7 +117,7 @@ TEST_P(RobotTest, JacobianMatchesCentralDifferences) {
     const Eigen::Isometry3d pose = r.tcp_pose_and_jacobian(q, both);
     EXPECT_EQ(jac, both);
     EXPECT_LT(test::position_error(pose, r.tcp_pose(q)), 1e-15);
-    for (std::size_t i = 0; i < kDof; ++i) {
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
       Joints plus = q, minus = q;
       plus[i] += h;
       minus[i] -= h;

@@ -29,8 +29,8 @@ inline const Robot& shipped(const std::string& name) {
 
 /// Uniform within the limits shrunk by `margin` on each side.
 inline Joints random_joints(const Robot& robot, std::mt19937_64& rng, double margin = 0.0) {
-  Joints q;
-  for (std::size_t i = 0; i < kDof; ++i) {
+  Joints q = robot.zero_configuration();
+  for (std::size_t i = 0; i < q.size(); ++i) {
     const JointLimit& lim = robot.joints()[i].limit;
     q[i] = std::uniform_real_distribution<double>(lim.lower + margin, lim.upper - margin)(rng);
   }
@@ -44,16 +44,18 @@ inline double rotation_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
 
-inline bool all_finite(const Joints& q) {
+template <typename Values>
+bool all_finite(const Values& q) {
   for (double v : q) {
     if (!std::isfinite(v)) return false;
   }
   return true;
 }
 
-inline std::string to_string(const Joints& q) {
+template <typename Values>
+std::string to_string(const Values& q) {
   std::string s = "[";
-  for (std::size_t i = 0; i < kDof; ++i) s += (i ? ", " : "") + std::to_string(q[i]);
+  for (std::size_t i = 0; i < q.size(); ++i) s += (i ? ", " : "") + std::to_string(q[i]);
   return s + "]";
 }
 
