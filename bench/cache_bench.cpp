@@ -178,6 +178,7 @@ namespace ev = pipegrasp::evaluate;
 namespace cli = pipegrasp::cli;
 
 constexpr std::size_t kWaypoints = 11;  // the paper's trajectories
+constexpr std::size_t kJoints = 6;      // the shipped robots' arms
 
 // An evaluation as last_detail() shows it: feasible (path, objectives) or infeasible (two
 // waypoints failed, as is typical of a grid's infeasible grasps).
@@ -200,11 +201,9 @@ SampleEvaluation sample(std::int64_t index, bool feasible) {
   if (feasible) {
     e.score.constraint_cost = 0;
     e.score.total = angle(rng) + 5;
-    e.score.joint_motion = angle(rng) + 3;
-    e.score.deformation_mm = angle(rng) + 4;
-    e.score.manipulability = angle(rng) + 17;
+    for (std::size_t k = 0; k < ev::kObjectiveCount; ++k) e.score.objectives[k] = angle(rng) + 3 + 7 * k;
     for (std::size_t i = 0; i < kWaypoints; ++i) {
-      pipegrasp::kinematics::Joints q(pipegrasp::kinematics::kArmJoints);
+      pipegrasp::kinematics::Joints q(kJoints);
       for (double& v : q) v = angle(rng);
       e.path.push_back(q);
     }
@@ -222,8 +221,8 @@ void BM_EncodeEvaluation(benchmark::State& state) {
   const SampleEvaluation e = sample(1, state.range(0) != 0);
   std::string out;
   for (auto _ : state) {
-    cli::begin_evaluation_record(e.detail(), out);
-    cli::finish_evaluation_record(e.score, out);
+    ev::begin_evaluation_record(e.detail(), out);
+    ev::finish_evaluation_record(e.score, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["bytes"] = static_cast<double>(out.size());
@@ -232,9 +231,9 @@ BENCHMARK(BM_EncodeEvaluation)->ArgName("feasible")->Arg(0)->Arg(1);
 
 void BM_DecodeEvaluationScore(benchmark::State& state) {
   const SampleEvaluation e = sample(1, state.range(0) != 0);
-  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
+  const std::string bytes = ev::encode_evaluation(e.score, e.detail());
   for (auto _ : state) {
-    auto score = cli::decode_evaluation_score(bytes, kWaypoints);
+    auto score = ev::decode_evaluation_score(bytes, kWaypoints, kJoints);
     benchmark::DoNotOptimize(score);
   }
 }
@@ -242,9 +241,9 @@ BENCHMARK(BM_DecodeEvaluationScore)->ArgName("feasible")->Arg(0)->Arg(1);
 
 void BM_DecodeEvaluation(benchmark::State& state) {
   const SampleEvaluation e = sample(1, state.range(0) != 0);
-  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
+  const std::string bytes = ev::encode_evaluation(e.score, e.detail());
   for (auto _ : state) {
-    auto record = cli::decode_evaluation(bytes);
+    auto record = ev::decode_evaluation(bytes, kJoints);
     benchmark::DoNotOptimize(record);
   }
 }
@@ -263,8 +262,8 @@ void BM_StoreEvaluations1000(benchmark::State& state) {
   for (auto _ : state) {
     for (std::int64_t i = 0; i < kBatch; ++i, ++next) {
       const SampleEvaluation& e = feasible_at(next) ? feasible : infeasible;
-      cli::begin_evaluation_record(e.detail(), record);
-      cli::finish_evaluation_record(e.score, record);
+      ev::begin_evaluation_record(e.detail(), record);
+      ev::finish_evaluation_record(e.score, record);
       store.put(pc::RecordKind::grasp_evaluation, ctx, next, record);
     }
     store.flush();
@@ -285,7 +284,7 @@ void BM_EvaluationFileSizePer100k(benchmark::State& state) {
     const std::string ctx = context(8), deformation_ctx = context(9);
     for (std::int64_t i = 0; i < 100'000; ++i) {
       const SampleEvaluation e = sample(i, feasible_at(i));
-      const std::string record = cli::encode_evaluation(e.score, e.detail());
+      const std::string record = ev::encode_evaluation(e.score, e.detail());
       value_bytes += record.size();
       store.put(pc::RecordKind::grasp_evaluation, ctx, i, record);
     }

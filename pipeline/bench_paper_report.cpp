@@ -17,7 +17,7 @@
 
 #include "bench_paper.hpp"
 #include "bench_paper_svg.hpp"
-#include "evaluate/evaluator.hpp"
+#include "evaluate/evaluation_record.hpp"
 
 namespace pipegrasp::cli::bench {
 namespace {

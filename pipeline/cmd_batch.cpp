@@ -324,7 +324,7 @@ struct Batch {
       settings.threads = threads_per_order;
       settings.store = store;
       settings.progress = [this, slot](std::uint64_t n) { progress->evaluations(slot, n); };
-      const std::string key = context_key(context.order, *context.robot, *context.cell, false);
+      const std::string key = context_key(*context.problem, false);
       row.input_hash = input_hash(path, key, settings.optimiser);
       const fs::path result_file = out / context.order.id / "result.json";
       if (fs::exists(result_file)) {
@@ -341,10 +341,10 @@ struct Batch {
       if (!row.skipped) {
         OrderRunOutcome outcome = run_order(context, settings);
         outcome.run.seconds = std::chrono::duration<double>(Clock::now() - started).count();
-        auto doc = result_json(*context.problem, outcome.best, outcome.report, outcome.run);
+        auto doc = result_json(context, outcome.best, outcome.report, outcome.run);
         doc["input_hash"] = *row.input_hash;
         // result.json is written last: it marks the order done for a resumed batch.
-        write_order_outputs(*context.problem, outcome.best, outcome.report, doc, result_file.parent_path());
+        write_order_outputs(context, outcome.best, outcome.report, doc, result_file.parent_path());
         write_file_atomically(result_file, doc.dump(2) + "\n");
         fill_from_result(row, doc);
       }

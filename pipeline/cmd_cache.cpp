@@ -86,17 +86,17 @@ json show(pc::MemoStore& store, const CacheOptions& options) {
   const OrderContext context = load_order_context(options.order, options.root);
   const ev::Problem& problem = *context.problem;
   const frame::GridGrasp g = parse_grasp_label(options.grasp, problem.pipe(), problem.grid(), "--grasp");
-  const std::string grasp_context = context_key(context.order, *context.robot, *context.cell, options.single_ik);
+  const std::string grasp_context = context_key(problem, options.single_ik);
   json evaluation = show_record(
       store, pc::RecordKind::grasp_evaluation, grasp_context, problem.grid().index_of(g),
       [&](const std::string& bytes, json& doc) {
-        const std::optional<CachedEvaluation> e = decode_evaluation(bytes);
+        const std::optional<ev::EvaluationRecord> e = ev::decode_evaluation(bytes, problem.robot().joint_count());
         if (!e || e->waypoints.size() != problem.waypoint_count()) return false;
         doc["constraint_cost"] = e->score.constraint_cost;
         doc["total"] = e->score.total;
-        doc["joint_motion"] = e->score.joint_motion;
-        doc["deformation_mm"] = e->score.deformation_mm;
-        doc["manipulability"] = e->score.manipulability;
+        for (const ev::ObjectiveDefinition& objective : ev::kObjectives) {
+          doc[std::string(objective.value_key)] = e->score.objectives[objective.objective];
+        }
         json statuses = json::array();
         for (ev::WaypointStatus w : e->waypoints) statuses.push_back(waypoint_status_name(w));
         doc["waypoints"] = statuses;

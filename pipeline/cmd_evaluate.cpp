@@ -33,7 +33,7 @@ void add_evaluate_command(CLI::App& app) {
     run.single_ik = options->single_ik;
     run.evaluations = 1;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    std::cout << result_json(problem, g, report, run).dump(2) << '\n';
+    std::cout << result_json(context, g, report, run).dump(2) << '\n';
   });
 }
 

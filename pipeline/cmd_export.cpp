@@ -81,7 +81,7 @@ void add_export_command(CLI::App& app) {
       evaluate::EvaluationOptions evaluation;
       evaluation.single_ik = result.value("single_ik", false);
       evaluate::evaluate(problem, workspace, g, evaluation, &report);
-      files.push_back({"report.html", exporter::render_report_html(report_data(problem, g, report, result, {}))});
+      files.push_back({"report.html", exporter::render_report_html(report_data(context, g, report, result, {}))});
     } else {
       if (result.value("status", std::string()) != "optimal") {
         throw InputError({options->result}, "status", "the result is infeasible: there is no job to export");
@@ -103,7 +103,8 @@ void add_export_command(CLI::App& app) {
         for (std::size_t j = 0; j < joint_count; ++j) q[j] = waypoints[i]["joints_rad"][j].get<double>();
         path.push_back(q);
       }
-      const exporter::Motion motion = job_motion(problem, g, path, "approach");
+      const exporter::Motion motion = job_motion(
+          context, path, evaluate::plan_approach_retreat(problem, g, path.front(), path.back()), "approach");
       try {
         files = exporter::export_program(problem.robot(), motion, format,
                                          exporter::program_name_from(context.order.id));

@@ -35,7 +35,6 @@ void add_run_command(CLI::App& app) {
   cmd->callback([options] {
     const auto started = std::chrono::steady_clock::now();
     const OrderContext context = load_order_context(options->order, options->root);
-    const evaluate::Problem& problem = *context.problem;
     parse::OptimiserSettings settings = context.order.optimiser;
     if (!options->algo.empty()) settings.algorithm = options->algo;
     if (!options->strategy.empty()) settings.strategy = options->strategy;
@@ -55,10 +54,10 @@ void add_run_command(CLI::App& app) {
     const frame::GridGrasp& best = outcome.best;
     const evaluate::GraspReport& report = outcome.report;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const auto doc = result_json(problem, best, report, run);
+    const auto doc = result_json(context, best, report, run);
     const std::filesystem::path file = std::filesystem::path(options->out) / context.order.id / "result.json";
     write_file_atomically(file, doc.dump(2) + "\n");
-    write_order_outputs(problem, best, report, doc, file.parent_path());
+    write_order_outputs(context, best, report, doc, file.parent_path());
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "
               << doc["grasp"]["label"].get<std::string>() << " cost "
               << (report.score.feasible() ? std::to_string(report.score.total) : "-") << " constraint "

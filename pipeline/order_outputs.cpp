@@ -3,8 +3,6 @@
 #include <iostream>
 
 #include "core/input_error.hpp"
-#include "core/pose.hpp"
-#include "evaluate/approach.hpp"
 #include "export/program.hpp"
 #include "order_context.hpp"
 #include "result_json.hpp"
@@ -14,19 +12,15 @@ namespace {
 
 exporter::Vec3 vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-SourceLocation order_location(const evaluate::Problem& problem) { return {problem.order().file.string()}; }
+SourceLocation order_location(const OrderContext& context) { return {context.order.file.string()}; }
 
 }  // namespace
 
-exporter::Motion job_motion(const evaluate::Problem& problem, const frame::GridGrasp& g,
-                            const std::vector<kinematics::Joints>& path, const std::string& field) {
-  collision::CollisionWorkspace collision(problem.collision_model());
-  auto ik = std::make_unique<kinematics::IkSolutions>();
-  const evaluate::ApproachRetreat planned =
-      evaluate::plan_approach_retreat(problem, collision, *ik, g, path.front(), path.back());
+exporter::Motion job_motion(const OrderContext& context, const std::vector<kinematics::Joints>& path,
+                            const evaluate::ApproachRetreat& planned, const std::string& field) {
   for (const evaluate::LegResult* leg : {&planned.approach, &planned.retreat}) {
-    if (!leg->complete || (!leg->ok && problem.order().approach.checked)) {
-      throw InputError(order_location(problem), field, "cannot build the job: " + leg->failure);
+    if (!leg->complete || (!leg->ok && context.order.approach.checked)) {
+      throw InputError(order_location(context), field, "cannot build the job: " + leg->failure);
     }
     if (!leg->ok) std::cerr << "pipegrasp: warning: " << leg->failure << " (approach.checked is false)\n";
   }
@@ -40,19 +34,19 @@ exporter::Motion job_motion(const evaluate::Problem& problem, const frame::GridG
     plan.retreat = {path.back()};  // approach.distance_mm = 0: the job ends at the release
   }
   try {
-    return exporter::build_motion(problem.robot(), plan);
+    return exporter::build_motion(context.problem->robot(), plan);
   } catch (const exporter::ExportError& e) {
-    throw InputError(order_location(problem), field, e.what());
+    throw InputError(order_location(context), field, e.what());
   }
 }
 
-exporter::ReportData report_data(const evaluate::Problem& problem, const frame::GridGrasp& g,
+exporter::ReportData report_data(const OrderContext& context, const frame::GridGrasp& g,
                                  const evaluate::GraspReport& report, const nlohmann::ordered_json& result,
                                  const std::vector<std::string>& program_files) {
-  const auto& order = problem.order();
+  const evaluate::Problem& problem = *context.problem;
   const auto& score = report.score;
   exporter::ReportData d;
-  d.order_id = order.id;
+  d.order_id = context.order.id;
   d.robot = problem.robot().name();
   d.status = score.feasible() ? "optimal" : "infeasible";
   d.algorithm = result.value("algorithm", std::string("evaluate"));
@@ -60,10 +54,12 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
   d.grasp_label = problem.grid().label(problem.pipe(), g);
   d.constraint_cost = score.constraint_cost;
   if (score.feasible()) d.total = score.total;
-  d.joint_motion = score.joint_motion;
-  d.deformation_mm = score.deformation_mm;
-  d.manipulability = score.manipulability;
-  d.weights = problem.weights();
+  for (const evaluate::ObjectiveDefinition& objective : evaluate::kObjectives) {
+    d.objectives.push_back({std::string(objective.weight_key), std::string(objective.symbol),
+                            std::string(objective.title), std::string(objective.unit),
+                            score.objectives[objective.objective], problem.weights()[objective.objective],
+                            !objective.waypoint_key.empty()});
+  }
   d.evaluations = result.value("evaluations", std::uint64_t{0});
   for (const auto& wp : report.waypoints) {
     exporter::ReportWaypoint w;
@@ -73,14 +69,13 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
     w.free_solutions = wp.free_solutions;
     if (score.feasible()) {
       w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
-      w.max_deformation_mm = wp.max_deformation_mm;
-      w.force_manipulability = wp.force_manipulability;
+      w.objective_values.assign(wp.terms.value.begin(), wp.terms.value.end());
     }
     d.waypoints.push_back(std::move(w));
   }
   d.cut_segments = report.cut_segments;
-  d.approach_checked = order.approach.checked;
-  d.approach_distance_mm = order.approach.distance_m * 1000.0;
+  d.approach_checked = problem.settings().approach.checked;
+  d.approach_distance_mm = problem.settings().approach.distance_m * 1000.0;
   d.approach_status = !report.approach_planned ? "not_planned" : report.approach.ok() ? "ok" : "failed";
   if (report.approach_planned) d.approach_failure = report.approach.failure();
   if (result.contains("trace")) {
@@ -111,10 +106,7 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
     for (std::size_t i = 1; i < deformation.max_deform_mm.size(); ++i) {
       if (deformation.max_deform_mm[i] > deformation.max_deform_mm[worst]) worst = i;
     }
-    const Eigen::Vector3d g_pipe =
-        order.trajectory[worst].linear().transpose() * Eigen::Vector3d(0, 0, -kStandardGravity);
-    const fea::DisplacedShape shape =
-        fea::displaced_shape(problem.fea_model(), grasp.section, grasp.len_m, g_pipe, fea, 1.0);
+    const fea::DisplacedShape shape = problem.deformation_memo().displaced_shape_at(grasp.section, grasp.len_m, worst, fea);
     for (const auto& p : shape.rest_m) d.pipe.rest_m.push_back(vec3(p));
     for (const auto& p : shape.displaced_m) d.pipe.displaced_m.push_back(vec3(p));
     d.pipe.elements = shape.elements;
@@ -125,11 +117,12 @@ exporter::ReportData report_data(const evaluate::Problem& problem, const frame::
   return d;
 }
 
-std::vector<std::filesystem::path> write_order_outputs(const evaluate::Problem& problem, const frame::GridGrasp& g,
+std::vector<std::filesystem::path> write_order_outputs(const OrderContext& context, const frame::GridGrasp& g,
                                                        const evaluate::GraspReport& report,
                                                        const nlohmann::ordered_json& result,
                                                        const std::filesystem::path& order_dir) {
-  const auto& formats = problem.order().export_formats;
+  const parse::Order& order = context.order;
+  const auto& formats = order.export_formats;
   if (formats.empty()) return {};
   const bool feasible = report.score.feasible();
   std::vector<exporter::ExportedFile> files;
@@ -145,23 +138,25 @@ std::vector<std::filesystem::path> write_order_outputs(const evaluate::Problem& 
   if (have_programs && feasible) {
     std::vector<kinematics::Joints> path;
     for (const auto& wp : report.waypoints) path.push_back(wp.joints);
-    const exporter::Motion motion = job_motion(problem, g, path, "export");
-    const std::string name = exporter::program_name_from(problem.order().id);
+    const exporter::Motion motion = job_motion(context, path, report.approach, "export");
+    const std::string name = exporter::program_name_from(order.id);
     for (const auto& format : formats) {
       if (format == "report") continue;
       try {
-        for (auto& file : exporter::export_program(problem.robot(), motion, format, name)) files.push_back(std::move(file));
+        for (auto& file : exporter::export_program(context.problem->robot(), motion, format, name)) {
+          files.push_back(std::move(file));
+        }
       } catch (const exporter::ExportError& e) {
-        throw InputError(order_location(problem), "export", e.what());
+        throw InputError(order_location(context), "export", e.what());
       }
     }
   } else if (have_programs) {
-    std::cerr << "pipegrasp: " << problem.order().id << ": no robot program: the order is infeasible\n";
+    std::cerr << "pipegrasp: " << order.id << ": no robot program: the order is infeasible\n";
   }
   std::vector<std::string> names;
   for (const auto& file : files) names.push_back(file.name);
   if (want_report) {
-    files.push_back({"report.html", exporter::render_report_html(report_data(problem, g, report, result, names))});
+    files.push_back({"report.html", exporter::render_report_html(report_data(context, g, report, result, names))});
   }
   std::vector<std::filesystem::path> written;
   for (const auto& file : files) {

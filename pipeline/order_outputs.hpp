@@ -12,33 +12,34 @@
 #include "evaluate/evaluator.hpp"
 #include "export/motion.hpp"
 #include "export/report.hpp"
+#include "order_context.hpp"
 
 namespace pipegrasp::cli {
 
-/// The whole job of grasp `g` with the optimised joint path `path` (one configuration per
-/// waypoint): the approach and retreat are planned again (evaluate/approach.hpp) from the path's
-/// first and last configurations, and the Motion is stamped with default MotionSettings.
-/// Throws InputError (field `field`) when the approach or retreat has no continuous IK solution,
-/// or when it collides and the order asks for checked approaches; when it collides on an order
-/// that does not, the job is still built and a warning goes to stderr.
-exporter::Motion job_motion(const evaluate::Problem& problem, const frame::GridGrasp& g,
-                            const std::vector<kinematics::Joints>& path, const std::string& field);
+/// The whole job of the optimised joint path `path` (one configuration per waypoint) with
+/// `planned`, its approach and retreat (evaluate/approach.hpp), stamped with default
+/// MotionSettings. Throws InputError (the order file's field `field`) when the approach or
+/// retreat has no continuous IK solution, or when it collides and the order asks for checked
+/// approaches; when it collides on an order that does not, the job is still built and a warning
+/// goes to stderr.
+exporter::Motion job_motion(const OrderContext& context, const std::vector<kinematics::Joints>& path,
+                            const evaluate::ApproachRetreat& planned, const std::string& field);
 
 /// The report's data from an evaluation of grasp `g` and its result document (the convergence
 /// trace is read from `result["trace"]` when present). `program_files` lists the programs
 /// written next to the report.
-exporter::ReportData report_data(const evaluate::Problem& problem, const frame::GridGrasp& g,
+exporter::ReportData report_data(const OrderContext& context, const frame::GridGrasp& g,
                                  const evaluate::GraspReport& report, const nlohmann::ordered_json& result,
                                  const std::vector<std::string>& program_files);
 
 /// Writes the order's `export:` formats into `order_dir` (OUT/<order id>/): every program format
-/// via exporter::export_program, named after exporter::program_name_from(order id), then
-/// report.html for `report`. All files are generated before any is written, so an exporter's
+/// via exporter::export_program, named after exporter::program_name_from(order id), built from
+/// the report's path and its approach and retreat, then report.html for `report`. All files are generated before any is written, so an exporter's
 /// refusal (e.g. `krl` for an ABB robot) writes none of them: it is thrown as InputError naming
 /// the order file's `export` field (exit status 2). An infeasible result has no job to export:
 /// its programs are skipped with a note on stderr, its report is still written. Returns the
 /// paths written, in the order of the `export:` list.
-std::vector<std::filesystem::path> write_order_outputs(const evaluate::Problem& problem, const frame::GridGrasp& g,
+std::vector<std::filesystem::path> write_order_outputs(const OrderContext& context, const frame::GridGrasp& g,
                                                        const evaluate::GraspReport& report,
                                                        const nlohmann::ordered_json& result,
                                                        const std::filesystem::path& order_dir);

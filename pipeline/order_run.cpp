@@ -147,7 +147,9 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::
     const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
     for (std::size_t i = 0; i < grasps.size(); ++i) {
       std::optional<evaluate::GraspScore> score;
-      if (found[i]) score = decode_evaluation_score(*found[i], problem_.waypoint_count());
+      if (found[i]) {
+        score = evaluate::decode_evaluation_score(*found[i], problem_.waypoint_count(), problem_.robot().joint_count());
+      }
       if (score) {
         scores[i] = *score;
         ++hits_;
@@ -172,14 +174,14 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::
     // its part of the record is encoded there, the score's part afterwards.
     evaluator_.evaluate(misses_, miss_cutoffs_, miss_scores_,
                         [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
-                          if (!miss_scores_[j].bounded) begin_evaluation_record(detail, miss_records_[j]);
+                          if (!miss_scores_[j].bounded) evaluate::begin_evaluation_record(detail, miss_records_[j]);
                         });
     for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
     count_bounded(miss_scores_);
     try {
       for (std::size_t j = 0; j < misses_.size(); ++j) {
         if (miss_scores_[j].bounded) continue;
-        finish_evaluation_record(miss_scores_[j], miss_records_[j]);
+        evaluate::finish_evaluation_record(miss_scores_[j], miss_records_[j]);
         store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
       }
       store_->flush();
@@ -201,7 +203,7 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
   }
   OrderRunOutcome outcome;
-  outcome.context_key = context_key(context.order, *context.robot, *context.cell, settings.single_ik);
+  outcome.context_key = context_key(problem, settings.single_ik);
   outcome.deformation_context_key = deformation_context_key(problem);
   cache::MemoStore* store = settings.store != nullptr && settings.store->enabled() ? settings.store : nullptr;
   if (store != nullptr) {

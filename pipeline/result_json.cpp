@@ -18,14 +18,14 @@ nlohmann::ordered_json total_or_null(const evaluate::GraspScore& score) {
 
 }  // namespace
 
-nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame::GridGrasp& g,
+nlohmann::ordered_json result_json(const OrderContext& context, const frame::GridGrasp& g,
                                    const evaluate::GraspReport& report, const RunInfo& run) {
+  const evaluate::Problem& problem = *context.problem;
   const frame::GraspGrid& grid = problem.grid();
-  const auto& w = problem.weights();
   const evaluate::GraspScore& score = report.score;
   nlohmann::ordered_json doc;
-  doc["order"] = problem.order().id;
-  doc["order_file"] = problem.order().file.generic_string();
+  doc["order"] = context.order.id;
+  doc["order_file"] = context.order.file.generic_string();
   doc["status"] = score.feasible() ? "optimal" : "infeasible";
   doc["algorithm"] = run.algorithm;
   doc["strategy"] = run.strategy ? nlohmann::ordered_json(*run.strategy) : nlohmann::ordered_json(nullptr);
@@ -37,11 +37,14 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
                   {"len_mm", grid.len_mm(g)},
                   {"phi_deg", grid.phi_deg(g)},
                   {"theta_deg", g.theta_index ? 180 : 0}};
-  doc["cost"] = {{"total", total_or_null(score)},
-                 {"joint_motion", score.joint_motion},
-                 {"deformation_mm", score.deformation_mm},
-                 {"manipulability", score.manipulability},
-                 {"weights", {{"joint_motion", w[0]}, {"deformation", w[1]}, {"manipulability", w[2]}}}};
+  nlohmann::ordered_json cost{{"total", total_or_null(score)}};
+  nlohmann::ordered_json weights = nlohmann::ordered_json::object();
+  for (const evaluate::ObjectiveDefinition& objective : evaluate::kObjectives) {
+    cost[std::string(objective.value_key)] = score.objectives[objective.objective];
+    weights[std::string(objective.weight_key)] = problem.weights()[objective.objective];
+  }
+  cost["weights"] = std::move(weights);
+  doc["cost"] = std::move(cost);
   doc["constraint_cost"] = score.constraint_cost;
   nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
   for (const auto& wp : report.waypoints) {
@@ -54,15 +57,16 @@ nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame
     item["tcp_pose"] = matrix(wp.tcp_pose);
     if (score.feasible()) {
       item["joints_rad"] = std::vector<double>(wp.joints.begin(), wp.joints.end());
-      item["max_deformation_mm"] = wp.max_deformation_mm;
-      item["force_manipulability"] = wp.force_manipulability;
+      for (const evaluate::ObjectiveDefinition& objective : evaluate::kObjectives) {
+        if (!objective.waypoint_key.empty()) item[std::string(objective.waypoint_key)] = wp.terms[objective.objective];
+      }
     }
     waypoints.push_back(std::move(item));
   }
   doc["waypoints"] = std::move(waypoints);
   if (!report.cut_segments.empty()) doc["cut_segments"] = report.cut_segments;
   {
-    const auto& settings = problem.order().approach;
+    const auto& settings = problem.settings().approach;
     nlohmann::ordered_json approach{{"checked", settings.checked}, {"distance_mm", settings.distance_m * 1000.0}};
     if (!report.approach_planned) {
       approach["status"] = "not_planned";

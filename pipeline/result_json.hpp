@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "evaluate/evaluator.hpp"
+#include "order_context.hpp"
 
 namespace pipegrasp::cli {
 
@@ -38,8 +39,9 @@ struct RunInfo {
 /// "ok", "unreachable" or "colliding", as result.json, the report and `cache show` spell them.
 const char* waypoint_status_name(evaluate::WaypointStatus status);
 
-/// The result document for grasp `g` of `problem`, with `report` its detailed evaluation.
-nlohmann::ordered_json result_json(const evaluate::Problem& problem, const frame::GridGrasp& g,
+/// The result document for grasp `g` of the context's order, with `report` its detailed
+/// evaluation.
+nlohmann::ordered_json result_json(const OrderContext& context, const frame::GridGrasp& g,
                                    const evaluate::GraspReport& report, const RunInfo& run);
 
 }  // namespace pipegrasp::cli

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "evaluate/evaluator.hpp"
 
 namespace pipegrasp::evaluate {
 namespace {
@@ -33,10 +32,10 @@ std::string sample_text(const Leg& leg, int t, int samples, double distance_m) {
          millimetres(distance_of(leg, t, samples, distance_m)) + " from " + leg.reference + ")";
 }
 
-LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collision, kinematics::IkSolutions& ik,
-                   const Leg& leg, const Eigen::Isometry3d& end_pose, const kinematics::Joints& end_q,
-                   collision::Phase phase, const ApproachCheckSettings& settings) {
-  const double distance = problem.order().approach.distance_m;
+LegResult plan_leg(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
+                   kinematics::IkSolutions& ik, const Leg& leg, const Eigen::Isometry3d& end_pose,
+                   const kinematics::Joints& end_q, double distance, collision::Phase phase,
+                   const ApproachCheckSettings& settings) {
   LegResult result;
   if (!(distance > 0)) {
     result.q = {end_q};
@@ -52,7 +51,7 @@ LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collis
   for (int k = 1; k <= samples; ++k) {
     Eigen::Isometry3d pose = end_pose;
     pose.translation() += back * (distance * k / samples);
-    kinematics::solve_ik(problem.robot(), pose, ik);
+    kinematics::solve_ik(model.robot(), pose, ik);
     const int t = leg.outward_is_travel ? k : samples - k;
     if (ik.count == 0) {
       result.ok = false;
@@ -90,7 +89,6 @@ LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collis
   result.complete = static_cast<int>(outward.size()) == samples + 1;
   if (!result.complete) return result;
 
-  const auto& model = problem.collision_model();
   for (int t = 0; t <= samples; ++t) {
     collision::Contact contact;
     if (!collision.configuration_free(result.q[static_cast<std::size_t>(t)], phase, &contact)) {
@@ -116,19 +114,16 @@ LegResult plan_leg(const Problem& problem, collision::CollisionWorkspace& collis
 
 }  // namespace
 
-ApproachRetreat plan_approach_retreat(const Problem& problem, collision::CollisionWorkspace& collision,
-                                      kinematics::IkSolutions& ik, const frame::GridGrasp& g,
-                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q,
+ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
+                                      kinematics::IkSolutions& ik, const ApproachRequest& request,
                                       const ApproachCheckSettings& settings) {
-  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
-  const auto& trajectory = problem.order().trajectory;
   ApproachRetreat result;
   collision.detach_pipe();
-  result.approach = plan_leg(problem, collision, ik, Leg{"approach", "the grasp", false},
-                             trajectory.front() * grasp_pose, grasp_q, collision::Phase::at_fixture, settings);
-  if (settings.pipe_attached_on_retreat) collision.attach_pipe(grasp_pose.inverse(), g.section);
-  result.retreat = plan_leg(problem, collision, ik, Leg{"retreat", "the release", true},
-                            trajectory.back() * grasp_pose, release_q, collision::Phase::carrying, settings);
+  result.approach = plan_leg(model, collision, ik, Leg{"approach", "the grasp", false}, request.grasp_tcp,
+                             request.grasp_q, request.distance_m, collision::Phase::at_fixture, settings);
+  if (settings.pipe_attached_on_retreat) collision.attach_pipe(request.tcp_T_pipe, request.grasped_section);
+  result.retreat = plan_leg(model, collision, ik, Leg{"retreat", "the release", true}, request.release_tcp,
+                            request.release_q, request.distance_m, collision::Phase::carrying, settings);
   return result;
 }
 

@@ -4,7 +4,7 @@
 //
 // Geometry. Let T_0 be the TCP pose at waypoint 0 (the grasp) and T_n the TCP pose at the last
 // waypoint (the release), z their TCP z axes (the approach direction, from the gripper into the
-// pipe) and d the order's approach.distance_m. The pre-grasp pose is T_0 moved by −d·z (the
+// pipe) and d the approach distance (the order's approach.distance_mm). The pre-grasp pose is T_0 moved by −d·z (the
 // orientation kept); the approach is the straight line pre-grasp → grasp; the retreat is the
 // straight line T_n → T_n moved by −d·z. Each line is sampled at most `step_m` apart (both ends
 // included); every sample gets the IK solution nearest (Euclidean in joint space) to the
@@ -16,8 +16,9 @@
 // motion would leave it.
 //
 // Collision. Each sample is checked with configuration_free and each consecutive pair with
-// segment_free (joint-space motion at the collision model's resolution), with the order's
-// safety distance. The pipe is detached for both motions:
+// segment_free (joint-space motion at the collision model's resolution), with the model's
+// safety distance, in a collision workspace of its own. The pipe is not carried on either
+// motion:
 // - on the way in the pipe rests on the fixture and does not move with the gripper; the
 //   collision model knows the pipe only as bodies carried at the TCP, so the robot and gripper
 //   are checked against the cell alone;
@@ -41,8 +42,6 @@
 #include "kinematics/ik.hpp"
 
 namespace pipegrasp::evaluate {
-
-class Problem;
 
 struct ApproachCheckSettings {
   /// Largest TCP distance (m, > 0) between consecutive samples of a line.
@@ -80,15 +79,24 @@ struct ApproachRetreat {
   const std::string& failure() const noexcept { return approach.ok ? retreat.failure : approach.failure; }
 };
 
-/// Builds and checks the approach and retreat of grasp `g` of `problem`, with `grasp_q` the
-/// chosen configuration at waypoint 0 and `release_q` the one at the last waypoint (both
-/// reaching their TCP poses). Uses `collision` and `ik` as scratch: on return the collision
-/// workspace's pipe is detached (or attached for the retreat when asked); callers that carry the
-/// pipe afterwards must attach it again. With approach.distance_m = 0 both legs are the single
-/// configuration given and pass.
-ApproachRetreat plan_approach_retreat(const Problem& problem, collision::CollisionWorkspace& collision,
-                                      kinematics::IkSolutions& ik, const frame::GridGrasp& g,
-                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q,
+/// The two ends of a job's straight legs.
+struct ApproachRequest {
+  Eigen::Isometry3d grasp_tcp = Eigen::Isometry3d::Identity();    ///< T_0 (world, m)
+  Eigen::Isometry3d release_tcp = Eigen::Isometry3d::Identity();  ///< T_n (world, m)
+  kinematics::Joints grasp_q;    ///< the chosen configuration at waypoint 0, reaching T_0
+  kinematics::Joints release_q;  ///< the chosen configuration at the last waypoint, reaching T_n
+  double distance_m = 0;         ///< d ≥ 0
+  /// The grasp B_e^P (tcp_T_pipe is its inverse) and section, for pipe_attached_on_retreat only.
+  Eigen::Isometry3d tcp_T_pipe = Eigen::Isometry3d::Identity();
+  int grasped_section = -1;
+};
+
+/// Builds and checks the approach and retreat of `request` for the robot of `model`. Uses
+/// `collision` (a workspace of `model` that carries no pipe, or the pipe for the retreat when
+/// settings.pipe_attached_on_retreat asks; it is left so) and `ik` as scratch. With a distance
+/// of 0 both legs are the single configuration given and pass.
+ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
+                                      kinematics::IkSolutions& ik, const ApproachRequest& request,
                                       const ApproachCheckSettings& settings = {});
 
 }  // namespace pipegrasp::evaluate

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "core/pose.hpp"
 #include "evaluate/layered_path.hpp"
@@ -26,19 +27,18 @@ bool better(const GraspScore& a, const GraspScore& b) noexcept {
   return a.feasible() && a.total < b.total;
 }
 
-Problem::Problem(const parse::Order& order, const kinematics::Robot& robot,
-                 const collision::Cell& cell)
-    : order_(order),
-      grid_(order.pipe, order.grid.len_step_mm, order.grid.phi_step_deg),
+Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const collision::Cell& cell)
+    : settings_(std::move(settings)),
+      grid_(settings_.pipe, settings_.grid.len_step_mm, settings_.grid.phi_step_deg),
       robot_(robot),
-      collision_(robot, cell, order.pipe,
-                 collision::CollisionSettings{order.collision.safety_distance_m,
-                                              order.collision.max_joint_step_rad,
+      collision_(robot, cell, settings_.pipe,
+                 collision::CollisionSettings{settings_.collision.safety_distance_m,
+                                              settings_.collision.max_joint_step_rad,
                                               collision::MarginMethod::inflated_shapes}),
-      fea_(order.pipe, fea::FeaSettings{order.fea.max_element_m,
-                                        Eigen::Vector3d(0, 0, -kStandardGravity)}) {
+      fea_(settings_.pipe, fea::FeaSettings{settings_.fea.max_element_m,
+                                            Eigen::Vector3d(0, 0, -kStandardGravity)}) {
   std::vector<Eigen::Matrix3d> orientations;
-  for (const auto& pose : order.trajectory) orientations.push_back(pose.linear());
+  for (const auto& pose : settings_.trajectory) orientations.push_back(pose.linear());
   deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));
   home_ = robot_.zero_configuration();
   for (std::size_t j = 0; j < home_.size(); ++j) {
@@ -47,9 +47,13 @@ Problem::Problem(const parse::Order& order, const kinematics::Robot& robot,
   }
 }
 
+Problem::Problem(const parse::Order& order, const kinematics::Robot& robot, const collision::Cell& cell)
+    : Problem(problem_settings(order), robot, cell) {}
+
 struct EvaluationWorkspace::State {
   const Problem* problem;
   collision::CollisionWorkspace collision;
+  collision::CollisionWorkspace approach_collision;  // never carries the pipe (approach.hpp)
   fea::DeformationWorkspace fea;
   kinematics::IkSolutions ik;
   std::vector<Eigen::Isometry3d> tcp;              // T_e,i
@@ -59,7 +63,7 @@ struct EvaluationWorkspace::State {
   std::vector<kinematics::Joints> vertices;        // IK solutions, all waypoints
   std::vector<std::uint8_t> vertex_state;          // EdgeStatus of each vertex's own check
   std::vector<int> layer_begin;
-  std::vector<double> alpha;                       // per vertex
+  std::vector<double> vertex_cost;                 // per vertex: Σ w_k · vertex term k
   std::vector<std::uint8_t> edges;                 // per layer pair, k_{i−1} × k_i
   std::vector<std::size_t> edge_begin;
   std::vector<double> failed_at_t;                 // per layer pair: where its last edge failed
@@ -76,7 +80,8 @@ struct EvaluationWorkspace::State {
   LayeredPathWorkspace path_workspace;
   kinematics::Jacobian jacobian;
 
-  explicit State(const Problem& p) : problem(&p), collision(p.collision_model()) {
+  explicit State(const Problem& p)
+      : problem(&p), collision(p.collision_model()), approach_collision(p.collision_model()) {
     const std::size_t n = p.waypoint_count();
     tcp.resize(n);
     direction.resize(n);
@@ -118,11 +123,21 @@ namespace {
 
 using State = EvaluationWorkspace::State;
 
-double force_manipulability(State& s, const kinematics::Joints& q, const Eigen::Vector3d& u) {
-  if (u.isZero()) return 0;
+// The vertex objectives' terms of configuration q reached by travelling along u.
+ObjectiveVector vertex_terms_at(State& s, const kinematics::Joints& q, const Eigen::Vector3d& u) {
   s.problem->robot().jacobian(q, s.jacobian);
-  const double along = (s.jacobian.topRows<3>().transpose() * u).squaredNorm();
-  return along > 0 ? 1.0 / std::sqrt(along) : kInfinity;
+  return vertex_terms(VertexInput{q, s.jacobian, u});
+}
+
+PositionInput position_input(const fea::PositionDeformation& deformation) {
+  return PositionInput{deformation.max_deform_mm, deformation.o2_mm};
+}
+
+// Σ w_k · p_k of grasp g's position.
+double position_cost_of(State& s, const frame::GridGrasp& g) {
+  const frame::Grasp grasp = s.problem->grid().grasp(g);
+  return position_cost(s.problem->weights(),
+                       position_input(s.problem->deformation_memo().get(grasp.section, grasp.len_m, s.fea)));
 }
 
 std::uint8_t& edge(State& s, std::size_t i, int u, int v) {
@@ -219,7 +234,7 @@ void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
   const Problem& p = *s.problem;
   const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
   s.collision.attach_pipe(grasp_pose.inverse(), g.section);
-  const auto& trajectory = p.order().trajectory;
+  const auto& trajectory = p.trajectory();
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     s.tcp[i] = trajectory[i] * grasp_pose;
     s.direction[i] = Eigen::Vector3d::Zero();
@@ -237,27 +252,32 @@ void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
 Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost,
                            const std::vector<kinematics::Joints>& chosen, GraspReport* report) {
   const Problem& p = *s.problem;
-  const auto& w = p.weights();
   const frame::Grasp grasp = p.grid().grasp(g);
-  const fea::PositionDeformation& deformation = p.deformation_memo().get(grasp.section, grasp.len_m, s.fea);
+  const PositionInput position = position_input(p.deformation_memo().get(grasp.section, grasp.len_m, s.fea));
   Evaluation result;
   result.score.constraint_cost = 0;
   s.feasible = true;
-  double o1 = 0, o3 = 0;
+  ObjectiveVector& o = result.score.objectives;
   for (std::size_t i = 1; i < chosen.size(); ++i) {
-    o1 += kinematics::squared_distance(chosen[i], chosen[i - 1]);
-    o3 += force_manipulability(s, chosen[i], s.direction[i]);
+    const EdgeInput edge{chosen[i - 1], chosen[i]};
+    for_each_objective_of<TermKind::edge>([&](Objective k) { o[k] += edge_term(k, edge); });
+    const ObjectiveVector vertex = vertex_terms_at(s, chosen[i], s.direction[i]);
+    for_each_objective_of<TermKind::vertex>([&](Objective k) { o[k] += vertex[k]; });
   }
-  result.score.joint_motion = o1;
-  result.score.manipulability = o3;
-  result.score.deformation_mm = deformation.o2_mm;
-  result.score.total = path_cost + w[1] * deformation.o2_mm;
+  for_each_objective_of<TermKind::position>([&](Objective k) { o[k] = position_total(k, position); });
+  result.score.total = path_cost + position_cost(p.weights(), position);
   if (report) {
     for (std::size_t i = 0; i < chosen.size(); ++i) {
       auto& wp = report->waypoints[i];
       wp.joints = chosen[i];
-      wp.max_deformation_mm = deformation.max_deform_mm[i];
-      wp.force_manipulability = i > 0 ? force_manipulability(s, chosen[i], s.direction[i]) : 0.0;
+      ObjectiveVector& terms = wp.terms;
+      if (i > 0) {
+        const EdgeInput edge{chosen[i - 1], chosen[i]};
+        for_each_objective_of<TermKind::edge>([&](Objective k) { terms[k] = edge_term(k, edge); });
+        const ObjectiveVector vertex = vertex_terms_at(s, chosen[i], s.direction[i]);
+        for_each_objective_of<TermKind::vertex>([&](Objective k) { terms[k] = vertex[k]; });
+      }
+      for_each_objective_of<TermKind::position>([&](Objective k) { terms[k] = position_term(k, position, i); });
     }
   }
   return result;
@@ -267,10 +287,10 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
 // Plans them also for an unchecked order when a report wants them.
 int approach_cost(State& s, const frame::GridGrasp& g, const std::vector<kinematics::Joints>& chosen,
                   GraspReport* report) {
-  const bool checked = s.problem->order().approach.checked;
+  const bool checked = s.problem->settings().approach.checked;
   if (!checked && !report) return 0;
-  ApproachRetreat planned =
-      plan_approach_retreat(*s.problem, s.collision, s.ik, g, chosen.front(), chosen.back());
+  ApproachRetreat planned = plan_approach_retreat(s.problem->collision_model(), s.approach_collision, s.ik,
+                                                  approach_request(*s.problem, g, chosen.front(), chosen.back()));
   const int cost = checked && !planned.ok() ? 1 : 0;
   s.approach_failed = cost > 0;
   if (report) {
@@ -330,11 +350,11 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
   }
   if (cost > 0) return infeasible(cost, report);
   if (approach_cost(s, g, chosen, report) > 0) return infeasible(1, report);
-  const auto& w = p.weights();
+  const ObjectiveVector& w = p.weights();
   double path_cost = 0;
   for (std::size_t i = 1; i < n; ++i) {
-    path_cost += w[0] * kinematics::squared_distance(chosen[i], chosen[i - 1]) +
-                 w[2] * force_manipulability(s, chosen[i], s.direction[i]);
+    path_cost += edge_cost(w, EdgeInput{chosen[i - 1], chosen[i]}) +
+                 vertex_cost(w, vertex_terms_at(s, chosen[i], s.direction[i]));
   }
   Evaluation result = finish_feasible(s, g, path_cost, chosen, report);
   if (report) report->score = result.score;
@@ -360,28 +380,30 @@ int solve_all_ik(State& s) {
   return cost;
 }
 
-// α of every vertex in s.vertices (0 in the first layer, where the motion has not begun).
-void compute_alpha(State& s) {
-  s.alpha.resize(s.vertices.size());
+// The weighted vertex cost of every vertex in s.vertices (0 in the first layer, where the
+// motion has not begun).
+void compute_vertex_costs(State& s) {
+  const ObjectiveVector& w = s.problem->weights();
+  s.vertex_cost.resize(s.vertices.size());
   for (std::size_t i = 0; i + 1 < s.layer_begin.size(); ++i) {
     for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
-      s.alpha[static_cast<std::size_t>(v)] =
-          i == 0 ? 0.0 : force_manipulability(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]);
+      s.vertex_cost[static_cast<std::size_t>(v)] =
+          i == 0 ? 0.0 : vertex_cost(w, vertex_terms_at(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]));
     }
   }
 }
 
-// Vertex and edge costs of the IK graph held in s.vertices / s.layer_begin / s.alpha.
+// Vertex and edge costs of the IK graph held in s.vertices / s.layer_begin / s.vertex_cost.
 struct PathCosts {
   const State& s;
-  const std::array<double, 3>& w;
+  const ObjectiveVector& w;
   double vertex(int i, int v) const {
-    return w[2] * s.alpha[static_cast<std::size_t>(s.layer_begin[static_cast<std::size_t>(i)] + v)];
+    return s.vertex_cost[static_cast<std::size_t>(s.layer_begin[static_cast<std::size_t>(i)] + v)];
   }
   double edge(int i, int u, int v) const {
     const auto ui = static_cast<std::size_t>(i);
-    return w[0] * kinematics::squared_distance(s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
-                                   s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]);
+    return edge_cost(w, EdgeInput{s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
+                                  s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]});
   }
 };
 
@@ -394,15 +416,14 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
   if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
   s.vertices.assign(s.candidates.begin(), s.candidates.end());
   for (std::size_t i = 0; i <= n; ++i) s.layer_begin[i] = s.candidate_begin[i];
-  compute_alpha(s);
+  compute_vertex_costs(s);
   const PathCosts costs{s, problem.weights()};
   const double path = shortest_layered_path(
       std::span<const int>(s.layer_begin.data(), n + 1),
       [&](int i, int v) { return costs.vertex(i, v); },
       [&](int i, int u, int v) { return costs.edge(i, u, v); },
       [](int, int, int) { return true; }, s.path_workspace, s.path);
-  const frame::Grasp grasp = problem.grid().grasp(g);
-  return path + problem.weights()[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
+  return path + position_cost_of(s, g);
 }
 
 Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
@@ -463,8 +484,8 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     if (cost > 0) return infeasible(cost, report);
   }
 
-  const auto& w = problem.weights();
-  compute_alpha(s);
+  const ObjectiveVector& w = problem.weights();
+  compute_vertex_costs(s);
   std::size_t edge_count = 0;
   s.edge_begin[0] = 0;
   for (std::size_t i = 1; i < n; ++i) {
@@ -489,20 +510,16 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   // Search, check the path's vertices, then its edges; drop what fails and search again. Every
   // search's cost is a lower bound on the total (removing vertices and edges never makes the
   // cheapest path cheaper), so the cutoff may end the evaluation after any of them.
-  const double o2_cost = [&] {
-    if (!(options.cutoff < GraspScore::kInfinityCost)) return 0.0;
-    const frame::Grasp grasp = problem.grid().grasp(g);
-    return w[1] * problem.deformation_memo().o2_mm(grasp.section, grasp.len_m, s.fea);
-  }();
+  const double position_part = options.cutoff < GraspScore::kInfinityCost ? position_cost_of(s, g) : 0.0;
   int checked = 0;
   double path_cost = kInfinity;
   while (true) {
     path_cost = shortest_layered_path(layers, vertex_cost, edge_cost, usable, s.path_workspace, s.path);
     if (path_cost == kInfinity) break;
-    if (options.cutoff < GraspScore::kInfinityCost && !(path_cost + o2_cost < options.cutoff)) {
+    if (options.cutoff < GraspScore::kInfinityCost && !(path_cost + position_part < options.cutoff)) {
       Evaluation result;
       result.score.bounded = true;
-      result.score.total = path_cost + o2_cost;
+      result.score.total = path_cost + position_part;
       return result;
     }
     bool all_pass = true;
@@ -543,6 +560,28 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   Evaluation result = finish_feasible(s, g, path_cost, s.chosen, report);
   if (report) report->score = result.score;
   return result;
+}
+
+ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp& g, const kinematics::Joints& grasp_q,
+                                 const kinematics::Joints& release_q) {
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
+  ApproachRequest request;
+  request.grasp_tcp = problem.trajectory().front() * grasp_pose;
+  request.release_tcp = problem.trajectory().back() * grasp_pose;
+  request.grasp_q = grasp_q;
+  request.release_q = release_q;
+  request.distance_m = problem.settings().approach.distance_m;
+  request.tcp_T_pipe = grasp_pose.inverse();
+  request.grasped_section = g.section;
+  return request;
+}
+
+ApproachRetreat plan_approach_retreat(const Problem& problem, const frame::GridGrasp& g,
+                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q) {
+  collision::CollisionWorkspace collision(problem.collision_model());
+  auto ik = std::make_unique<kinematics::IkSolutions>();
+  return plan_approach_retreat(problem.collision_model(), collision, *ik,
+                               approach_request(problem, g, grasp_q, release_q));
 }
 
 }  // namespace pipegrasp::evaluate

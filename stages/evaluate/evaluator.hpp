@@ -55,6 +55,8 @@
 
 #include "collision/collision_model.hpp"
 #include "evaluate/approach.hpp"
+#include "evaluate/objectives.hpp"
+#include "evaluate/problem_settings.hpp"
 #include "fea/deformation.hpp"
 #include "frame/pipe_frame.hpp"
 #include "kinematics/ik.hpp"
@@ -62,18 +64,13 @@
 
 namespace pipegrasp::evaluate {
 
-/// Bump whenever a change to the evaluation can change any result: it is part of every cache
-/// key, so stale cached evaluations can never be reused.
-/// 2: approach and retreat checks count in Cost(C).
-inline constexpr int kEvaluatorVersion = 2;
-
 /// The outcome of one grasp evaluation, as the optimisers compare them (Deb's rules).
 struct GraspScore {
   int constraint_cost = 0;   ///< Cost(C); 0 = feasible
   double total = kInfinityCost;
-  double joint_motion = 0;   ///< O1, rad² (feasible only)
-  double deformation_mm = 0; ///< O2, mm (feasible only)
-  double manipulability = 0; ///< O3 (feasible only)
+  /// O1 (rad²), O2 (mm), O3 (rad/m), … as objectives.hpp defines them; feasible grasps only
+  /// (all 0 otherwise).
+  ObjectiveVector objectives{};
   /// Set by an evaluation that its cutoff stopped (EvaluationOptions::cutoff): `total` is then
   /// only a lower bound, at or above the cutoff, and the grasp may even be infeasible. It ranks
   /// as a feasible grasp of that total, so it never beats an incumbent whose total was the
@@ -96,9 +93,11 @@ struct WaypointReport {
   std::string contact;        ///< a colliding pair when status is colliding
   Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();  ///< A_p,i (world, m)
   Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();   ///< T_e,i (world, m)
-  kinematics::Joints joints{};   ///< on the chosen path (feasible grasps)
-  double max_deformation_mm = 0; ///< maxDeform_i (feasible grasps)
-  double force_manipulability = 0; ///< α(q_i) on the chosen path (0 at waypoint 0)
+  kinematics::Joints joints;     ///< on the chosen path (feasible grasps)
+  /// Each objective's value at this waypoint on the chosen path (feasible grasps): the edge
+  /// term into it (0 at waypoint 0), its vertex term (0 at waypoint 0), the position's value
+  /// here (maxDeform_i, also at waypoint 0, where O2 does not count it).
+  ObjectiveVector terms;
 };
 
 /// Everything about one evaluation, for `evaluate`, result.json and the report.
@@ -113,31 +112,36 @@ struct GraspReport {
   ApproachRetreat approach;
 };
 
-/// What the evaluator needs of an order, built once.
+/// What the evaluator needs of an order, built once: its settings and the models built from
+/// them, the robot and the cell.
 class Problem {
  public:
+  Problem(ProblemSettings settings, const kinematics::Robot& robot, const collision::Cell& cell);
+  /// The problem of `order` (problem_settings(order)).
   Problem(const parse::Order& order, const kinematics::Robot& robot, const collision::Cell& cell);
 
-  const parse::Order& order() const noexcept { return order_; }
-  const frame::PipeFrame& pipe() const noexcept { return order_.pipe; }
+  const ProblemSettings& settings() const noexcept { return settings_; }
+  const frame::PipeFrame& pipe() const noexcept { return settings_.pipe; }
+  /// A_p,i (world ← pipe, m).
+  const std::vector<Eigen::Isometry3d>& trajectory() const noexcept { return settings_.trajectory; }
   const frame::GraspGrid& grid() const noexcept { return grid_; }
   const kinematics::Robot& robot() const noexcept { return robot_; }
   const collision::CollisionModel& collision_model() const noexcept { return collision_; }
   const fea::FeaModel& fea_model() const noexcept { return fea_; }
   fea::DeformationMemo& deformation_memo() const noexcept { return *deformation_; }
-  const std::array<double, 3>& weights() const noexcept { return order_.objective.weights; }
-  std::size_t waypoint_count() const noexcept { return order_.trajectory.size(); }
+  const ObjectiveVector& weights() const noexcept { return settings_.weights; }
+  std::size_t waypoint_count() const noexcept { return settings_.trajectory.size(); }
   /// The robot's zero configuration clamped into its limits: the single-IK mode's first seed.
   const kinematics::Joints& home() const noexcept { return home_; }
 
  private:
-  parse::Order order_;
+  ProblemSettings settings_;
   frame::GraspGrid grid_;
   kinematics::Robot robot_;
   collision::CollisionModel collision_;
   fea::FeaModel fea_;
   std::unique_ptr<fea::DeformationMemo> deformation_;
-  kinematics::Joints home_{};
+  kinematics::Joints home_;
 };
 
 struct EvaluationOptions {
@@ -190,6 +194,16 @@ EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept;
 /// grasp's total is never below it. Returns GraspScore::kInfinityCost when a waypoint has no IK
 /// solution (the grasp is infeasible).
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g);
+
+/// The approach request (approach.hpp) of grasp `g` with `grasp_q` at waypoint 0 and
+/// `release_q` at the last waypoint.
+ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp& g, const kinematics::Joints& grasp_q,
+                                 const kinematics::Joints& release_q);
+
+/// Plans and checks the approach and retreat of grasp `g` on its own (allocates its scratch):
+/// what evaluate() plans for its report, for callers that have the path but no evaluation.
+ApproachRetreat plan_approach_retreat(const Problem& problem, const frame::GridGrasp& g,
+                                      const kinematics::Joints& grasp_q, const kinematics::Joints& release_q);
 
 /// Evaluates grasp `g` of the problem's grid. Fills `report` when given (slower: it also
 /// records per-waypoint diagnostics and, for infeasible grasps, checks every waypoint's

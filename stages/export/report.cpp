@@ -179,12 +179,10 @@ std::string render_report_html(const ReportData& d) {
     << "<tr><th>constraint cost</th><td>" << d.constraint_cost << "</td></tr>\n"
     << "<tr><th>total cost</th><td>" << (d.total ? number(*d.total, "%.6f") : std::string("-")) << "</td></tr>\n";
   if (feasible) {
-    h << "<tr><th>O1 joint motion (rad&#178;) &#215; " << number(d.weights[0], "%.4g") << "</th><td>"
-      << number(d.joint_motion, "%.6f") << "</td></tr>\n"
-      << "<tr><th>O2 deformation (mm) &#215; " << number(d.weights[1], "%.4g") << "</th><td>"
-      << number(d.deformation_mm, "%.6f") << "</td></tr>\n"
-      << "<tr><th>O3 manipulability &#215; " << number(d.weights[2], "%.4g") << "</th><td>"
-      << number(d.manipulability, "%.6f") << "</td></tr>\n";
+    for (const ReportObjective& o : d.objectives) {
+      h << "<tr><th>" << html_escape(o.symbol) << " " << html_escape(o.title) << " (" << html_escape(o.unit)
+        << ") &#215; " << number(o.weight, "%.4g") << "</th><td>" << number(o.value, "%.6f") << "</td></tr>\n";
+    }
   }
   h << "<tr><th>approach / retreat (" << fixed(d.approach_distance_mm, 1) << " mm, "
     << (d.approach_checked ? "checked" : "not required") << ")</th><td class=\"s "
@@ -213,9 +211,17 @@ std::string render_report_html(const ReportData& d) {
     h << "</ul>\n";
   }
 
-  h << "<h2>Waypoints</h2>\n<table id=\"waypoints\">\n<tr><th>#</th><th>status</th><th>IK</th><th>free</th>"
-       "<th>max deformation (mm)</th><th>manipulability</th>";
-  for (int j = 1; j <= 6; ++j) h << "<th>q" << j << " (rad)</th>";
+  h << "<h2>Waypoints</h2>\n<table id=\"waypoints\">\n<tr><th>#</th><th>status</th><th>IK</th><th>free</th>";
+  std::size_t tabled = 0;
+  for (const ReportObjective& o : d.objectives) {
+    if (!o.per_waypoint) continue;
+    h << "<th>" << html_escape(o.title) << " (" << html_escape(o.unit) << ")</th>";
+    ++tabled;
+  }
+  std::size_t joint_columns = 0;
+  for (const auto& w : d.waypoints) joint_columns = std::max(joint_columns, w.joints_rad ? w.joints_rad->size() : 0);
+  if (joint_columns == 0) joint_columns = 6;
+  for (std::size_t j = 1; j <= joint_columns; ++j) h << "<th>q" << j << " (rad)</th>";
   h << "</tr>\n";
   for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
     const auto& w = d.waypoints[i];
@@ -223,12 +229,12 @@ std::string render_report_html(const ReportData& d) {
       << html_escape(w.status) << (w.contact.empty() ? "" : ": " + html_escape(w.contact)) << "</td><td>" << w.ik_solutions
       << "</td><td>" << w.free_solutions << "</td>";
     if (w.joints_rad) {
-      h << "<td>" << number(w.max_deformation_mm, "%.6f") << "</td><td>" << number(w.force_manipulability, "%.6f")
-        << "</td>";
+      for (std::size_t k = 0; k < d.objectives.size() && k < w.objective_values.size(); ++k) {
+        if (d.objectives[k].per_waypoint) h << "<td>" << number(w.objective_values[k], "%.6f") << "</td>";
+      }
       for (const double q : *w.joints_rad) h << "<td>" << number(q, "%.6f") << "</td>";
     } else {
-      h << "<td>-</td><td>-</td>";
-      for (int j = 0; j < 6; ++j) h << "<td>-</td>";
+      for (std::size_t k = 0; k < tabled + joint_columns; ++k) h << "<td>-</td>";
     }
     h << "</tr>\n";
   }
@@ -247,16 +253,18 @@ std::string render_report_html(const ReportData& d) {
                    any_feasible ? "best total cost" : "best constraint cost", s, true);
   }
   if (feasible) {
-    Series def, man;
-    for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
-      if (!d.waypoints[i].joints_rad) continue;
-      def.x.push_back(static_cast<double>(i));
-      def.y.push_back(d.waypoints[i].max_deformation_mm);
-      man.x.push_back(static_cast<double>(i));
-      man.y.push_back(d.waypoints[i].force_manipulability);
+    for (std::size_t k = 0; k < d.objectives.size(); ++k) {
+      const ReportObjective& o = d.objectives[k];
+      if (!o.per_waypoint) continue;
+      Series s;
+      for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
+        if (!d.waypoints[i].joints_rad || k >= d.waypoints[i].objective_values.size()) continue;
+        s.x.push_back(static_cast<double>(i));
+        s.y.push_back(d.waypoints[i].objective_values[k]);
+      }
+      std::string title = o.symbol + " " + o.title + " per waypoint";
+      h << line_plot("plot-" + o.key, title, "waypoint", o.unit, s, false);
     }
-    h << line_plot("plot-deformation", "Max deformation per waypoint", "waypoint", "mm", def, false)
-      << line_plot("plot-manipulability", "Force manipulability per waypoint", "waypoint", "alpha", man, false);
   }
   h << "</div>\n";
 

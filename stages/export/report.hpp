@@ -30,10 +30,22 @@ struct ReportWaypoint {
   std::string contact;  ///< the colliding pair, when colliding
   int ik_solutions = 0;
   int free_solutions = 0;
-  /// Set for feasible grasps: the chosen configuration and its objectives.
+  /// Set for feasible grasps: the chosen configuration.
   std::optional<std::vector<double>> joints_rad;
-  double max_deformation_mm = 0;
-  double force_manipulability = 0;
+  /// For feasible grasps, each objective's value here, parallel to ReportData::objectives.
+  std::vector<double> objective_values;
+};
+
+/// One objective of the cost, as the report names it.
+struct ReportObjective {
+  std::string key;     ///< a name for element ids: "deformation" gives id "plot-deformation"
+  std::string symbol;  ///< "O2"
+  std::string title;   ///< "deformation"
+  std::string unit;    ///< "mm"
+  double value = 0;    ///< the grasp's value (feasible grasps)
+  double weight = 0;
+  /// Its per-waypoint values are tabled and plotted.
+  bool per_waypoint = false;
 };
 
 struct ReportTracePoint {
@@ -69,8 +81,7 @@ struct ReportData {
   std::string grasp_label;
   int constraint_cost = 0;
   std::optional<double> total;
-  double joint_motion = 0, deformation_mm = 0, manipulability = 0;
-  std::array<double, 3> weights{};
+  std::vector<ReportObjective> objectives;
   std::uint64_t evaluations = 0;
   std::vector<ReportWaypoint> waypoints;
   std::vector<std::string> cut_segments;

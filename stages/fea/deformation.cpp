@@ -582,4 +582,13 @@ std::size_t DeformationMemo::size() const {
 std::uint64_t DeformationMemo::hits() const { return hits_.load(std::memory_order_relaxed); }
 std::uint64_t DeformationMemo::misses() const { return misses_.load(std::memory_order_relaxed); }
 
+Eigen::Vector3d DeformationMemo::gravity_in_pipe(std::size_t waypoint) const {
+  return orientations_.at(waypoint).transpose() * model_->settings().gravity_world;
+}
+
+DisplacedShape DeformationMemo::displaced_shape_at(int section, double len_m, std::size_t waypoint,
+                                                   DeformationWorkspace& workspace, double scale) const {
+  return displaced_shape(*model_, section, len_m, gravity_in_pipe(waypoint), workspace, scale);
+}
+
 }  // namespace pipegrasp::fea

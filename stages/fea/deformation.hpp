@@ -191,6 +191,11 @@ class DeformationMemo {
 
   /// Waypoints per result (the trajectory's length).
   std::size_t waypoint_count() const noexcept { return orientations_.size(); }
+  /// Gravity in the pipe frame at `waypoint`: R_p,iᵀ · gravity_world (m/s²).
+  Eigen::Vector3d gravity_in_pipe(std::size_t waypoint) const;
+  /// displaced_shape() of position (section, len_m) under the gravity of `waypoint`.
+  DisplacedShape displaced_shape_at(int section, double len_m, std::size_t waypoint,
+                                    DeformationWorkspace& workspace, double scale = 1.0) const;
   std::size_t size() const;
   std::uint64_t hits() const;
   /// get() calls that solved (a position solved by two threads at once counts twice).

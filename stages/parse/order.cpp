@@ -52,21 +52,26 @@ ObjectiveSettings read_objective(const Field& objective) {
   ObjectiveSettings settings;
   if (objective.has("weights")) {
     const Field w = objective["weights"];
-    settings.weights = {w["joint_motion"].as_double(), w["deformation"].as_double(),
-                        w["manipulability"].as_double()};
-    if (settings.weights[0] + settings.weights[1] + settings.weights[2] <= 0) {
-      w.fail("expected at least one positive weight");
+    double sum = 0;
+    for (const auto& item : w.node()) {
+      const std::string key = item.first.Scalar();
+      settings.named_weights.emplace_back(key, w[key].as_double());
+      sum += settings.named_weights.back().second;
     }
+    if (sum <= 0) w.fail("expected at least one positive weight");
   } else {
     const Field m = objective["ahp"];
-    Eigen::Matrix3d matrix;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) matrix(r, c) = ahp_entry(m[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)]);
+    const auto n = static_cast<Eigen::Index>(m.size());
+    Eigen::MatrixXd matrix(n, n);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      const Field row = m[static_cast<std::size_t>(r)];
+      if (static_cast<Eigen::Index>(row.size()) != n) row.fail("expected a row of " + std::to_string(n) + " entries");
+      for (Eigen::Index c = 0; c < n; ++c) matrix(r, c) = ahp_entry(row[static_cast<std::size_t>(c)]);
     }
     AhpResult ahp;
     if (const std::string problem = ahp_weights(matrix, ahp); !problem.empty()) m.fail(problem);
     settings.ahp = matrix;
-    settings.weights = {ahp.weights(0), ahp.weights(1), ahp.weights(2)};
+    settings.ahp_weights.assign(ahp.weights.data(), ahp.weights.data() + ahp.weights.size());
     settings.ahp_consistency_ratio = ahp.consistency_ratio;
   }
   return settings;

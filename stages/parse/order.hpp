@@ -21,12 +21,18 @@ struct GridSettings {
   double phi_step_deg = 1;
 };
 
-/// The weights w1 (joint motion O1), w2 (deformation O2), w3 (manipulability O3): stated in
-/// the order, or derived from its AHP pairwise comparison matrix (see ahp.hpp).
+/// How the order weighs the objectives (evaluate/objectives.hpp defines them): weights stated
+/// by name, or derived from an AHP pairwise comparison matrix (see ahp.hpp) whose rows and
+/// columns follow the objectives' order. Exactly one of the two is given.
 struct ObjectiveSettings {
-  std::array<double, 3> weights{};
-  std::optional<Eigen::Matrix3d> ahp;  ///< the matrix, when the weights come from one
-  double ahp_consistency_ratio = 0;
+  /// objective.weights: each objective's key and weight (≥ 0, at least one > 0), in the file's
+  /// order; empty when the weights come from `ahp`.
+  std::vector<std::pair<std::string, double>> named_weights;
+  /// objective.ahp: the comparison matrix, when the weights come from one.
+  std::optional<Eigen::MatrixXd> ahp;
+  /// The matrix's weights (principal eigenvector, normalised to sum 1), in its row order.
+  std::vector<double> ahp_weights;
+  double ahp_consistency_ratio = 0;  ///< CR of the matrix (< 0.1)
 };
 
 struct BeesSettings {

@@ -24,16 +24,16 @@ const cli::OrderContext& pipe1() {
 
 TEST(ContextKey, IsADigestAndStable) {
   const auto& c = pipe1();
-  const std::string key = cli::context_key(c.order, *c.robot, *c.cell, false);
+  const std::string key = cli::context_key(*c.problem, false);
   EXPECT_TRUE(cache::is_digest(key));
-  EXPECT_EQ(key, cli::context_key(c.order, *c.robot, *c.cell, false));
+  EXPECT_EQ(key, cli::context_key(*c.problem, false));
 }
 
 TEST(ContextKey, EvaluatorVersionAndSingleIkChangeIt) {
   const auto& c = pipe1();
-  const std::string key = cli::context_key(c.order, *c.robot, *c.cell, false);
-  EXPECT_NE(key, cli::context_key(c.order, *c.robot, *c.cell, false, evaluate::kEvaluatorVersion + 1));
-  EXPECT_NE(key, cli::context_key(c.order, *c.robot, *c.cell, true));
+  const std::string key = cli::context_key(*c.problem, false);
+  EXPECT_NE(key, cli::context_key(*c.problem, false, evaluate::kEvaluatorVersion + 1));
+  EXPECT_NE(key, cli::context_key(*c.problem, true));
 }
 
 TEST(ContextKey, NightlyCopyHasTheSameKeyAsTheOriginal) {
@@ -41,8 +41,62 @@ TEST(ContextKey, NightlyCopyHasTheSameKeyAsTheOriginal) {
   const auto& c = pipe1();
   const cli::OrderContext copy =
       cli::load_order_context(std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "nightly" / "pipe1-repeat.yaml", {});
-  EXPECT_EQ(cli::context_key(c.order, *c.robot, *c.cell, false),
-            cli::context_key(copy.order, *copy.robot, *copy.cell, false));
+  EXPECT_EQ(cli::context_key(*c.problem, false),
+            cli::context_key(*copy.problem, false));
+}
+
+// The key holds every field of evaluate::ProblemSettings: each one changed in turn changes it.
+// The structured bindings stop compiling when a field is added, so that it joins this list.
+TEST(ContextKey, EveryProblemSettingChangesIt) {
+  const auto& c = pipe1();
+  const std::string key = cli::context_key(*c.problem, false);
+  auto key_of = [&](const std::function<void(evaluate::ProblemSettings&)>& edit) {
+    evaluate::ProblemSettings settings = c.problem->settings();
+    edit(settings);
+    return cli::context_key(evaluate::Problem(settings, *c.robot, *c.cell), false);
+  };
+  auto nudge = [](double& v) { v = std::nextafter(v, 2 * v + 1); };
+  int fields = 0;
+  auto changes = [&](const char* what, const std::function<void(evaluate::ProblemSettings&)>& edit) {
+    ++fields;
+    EXPECT_NE(key, key_of(edit)) << what;
+  };
+  {
+    const auto& [pipe, trajectory, grid, weights, collision, fea, approach] = c.problem->settings();
+    (void)pipe, (void)trajectory, (void)weights;
+    const auto& [len_step_mm, phi_step_deg] = grid;
+    const auto& [safety_distance_m, max_joint_step_rad] = collision;
+    const auto& [max_element_m] = fea;
+    const auto& [distance_m, checked] = approach;
+    (void)len_step_mm, (void)phi_step_deg, (void)safety_distance_m, (void)max_joint_step_rad, (void)max_element_m,
+        (void)distance_m, (void)checked;
+  }
+  changes("pipe", [](evaluate::ProblemSettings& s) {
+    frame::PipeSpec spec;
+    for (const auto& m : s.pipe.materials()) spec.materials.push_back(m);
+    for (const auto& n : s.pipe.nodes()) spec.nodes.push_back(n);
+    for (const auto& x : s.pipe.sections()) {
+      spec.sections.push_back({x.id, s.pipe.nodes()[static_cast<std::size_t>(x.from)].id,
+                               s.pipe.nodes()[static_cast<std::size_t>(x.to)].id, x.outer_diameter_m,
+                               x.inner_diameter_m, s.pipe.materials()[static_cast<std::size_t>(x.material)].name, {}});
+    }
+    spec.sections.back().outer_diameter_m = std::nextafter(spec.sections.back().outer_diameter_m, 1.0);
+    s.pipe = frame::PipeFrame::build(spec);
+  });
+  changes("trajectory", [&](evaluate::ProblemSettings& s) { nudge(s.trajectory[3].translation().x()); });
+  changes("grid.len_step_mm", [&](evaluate::ProblemSettings& s) { s.grid.len_step_mm = 2; });
+  changes("grid.phi_step_deg", [&](evaluate::ProblemSettings& s) { s.grid.phi_step_deg = 2; });
+  for (std::size_t k = 0; k < evaluate::kObjectiveCount; ++k) {
+    changes("weights", [&](evaluate::ProblemSettings& s) { nudge(s.weights[k]); });
+  }
+  changes("collision.safety_distance_m", [&](evaluate::ProblemSettings& s) { nudge(s.collision.safety_distance_m); });
+  changes("collision.max_joint_step_rad", [&](evaluate::ProblemSettings& s) { nudge(s.collision.max_joint_step_rad); });
+  changes("fea.max_element_m", [&](evaluate::ProblemSettings& s) { nudge(s.fea.max_element_m); });
+  changes("approach.distance_m", [&](evaluate::ProblemSettings& s) { nudge(s.approach.distance_m); });
+  changes("approach.checked", [](evaluate::ProblemSettings& s) { s.approach.checked = !s.approach.checked; });
+  EXPECT_EQ(fields, 9 + static_cast<int>(evaluate::kObjectiveCount));
+  // The same settings give the same key.
+  EXPECT_EQ(key, key_of([](evaluate::ProblemSettings&) {}));
 }
 
 TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
@@ -50,7 +104,7 @@ TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
   const std::string key = cli::deformation_context_key(*c.problem);
   EXPECT_TRUE(cache::is_digest(key));
   EXPECT_EQ(key, cli::deformation_context_key(*c.problem));
-  EXPECT_NE(key, cli::context_key(c.order, *c.robot, *c.cell, false));
+  EXPECT_NE(key, cli::context_key(*c.problem, false));
   EXPECT_NE(key, cli::deformation_context_key(*c.problem, fea::kDeformationVersion + 1));
 
   // Another robot (and its URDF) on the same order: a new grasp context, the same deformation
@@ -58,8 +112,8 @@ TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
   const cli::OrderContext kuka = cli::load_order_context(
       std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "nightly" / "pipe1-kuka.yaml", {});
   const evaluate::Problem on_kuka(c.order, *kuka.robot, *kuka.cell);
-  EXPECT_NE(cli::context_key(c.order, *c.robot, *c.cell, false),
-            cli::context_key(c.order, *kuka.robot, *kuka.cell, false));
+  EXPECT_NE(cli::context_key(*c.problem, false),
+            cli::context_key(on_kuka, false));
   EXPECT_EQ(key, cli::deformation_context_key(on_kuka));
 
   auto key_of = [&](const std::function<void(parse::Order&)>& edit) {
@@ -70,7 +124,7 @@ TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
   };
   // Settings the FEA does not read.
   EXPECT_EQ(key, key_of([](parse::Order& o) { o.collision.safety_distance_m += 0.001; }));
-  EXPECT_EQ(key, key_of([](parse::Order& o) { o.objective.weights[0] += 0.01; }));
+  EXPECT_EQ(key, key_of([](parse::Order& o) { o.objective.ahp_weights[0] += 0.01; }));
   EXPECT_EQ(key, key_of([](parse::Order& o) { o.grid.phi_step_deg = 2; }));
   EXPECT_EQ(key, key_of([](parse::Order& o) { o.trajectory[3].translation().z() += 0.001; }));
   // What it does read.
@@ -92,163 +146,6 @@ TEST(DeformationContextKey, ChangesWithThePipe) {
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
-void expect_same(const cli::CachedEvaluation& a, const cli::CachedEvaluation& b) {
-  EXPECT_EQ(a.score.constraint_cost, b.score.constraint_cost);
-  EXPECT_EQ(bits(a.score.total), bits(b.score.total));
-  EXPECT_EQ(bits(a.score.joint_motion), bits(b.score.joint_motion));
-  EXPECT_EQ(bits(a.score.deformation_mm), bits(b.score.deformation_mm));
-  EXPECT_EQ(bits(a.score.manipulability), bits(b.score.manipulability));
-  ASSERT_EQ(a.path.size(), b.path.size());
-  for (std::size_t i = 0; i < a.path.size(); ++i) {
-    for (std::size_t j = 0; j < a.path[i].size(); ++j) EXPECT_EQ(bits(a.path[i][j]), bits(b.path[i][j]));
-  }
-  EXPECT_EQ(a.waypoints, b.waypoints);
-  EXPECT_EQ(a.cut_segments, b.cut_segments);
-  EXPECT_EQ(a.approach_failed, b.approach_failed);
-}
-
-cli::CachedEvaluation feasible_record() {
-  cli::CachedEvaluation e;
-  e.score.constraint_cost = 0;
-  e.score.total = 0.1 + 0.2;
-  e.score.joint_motion = std::nextafter(1.0, 2.0);
-  e.score.deformation_mm = -0.0;
-  e.score.manipulability = 1e-310;  // subnormal
-  e.waypoints.assign(11, evaluate::WaypointStatus::ok);
-  for (int i = 0; i < 11; ++i) {
-    e.path.push_back({-3.14159 + i, 1e-300, -0.0, std::nextafter(0.5, 1.0), 2.0 * i, -1.0 / 3.0});
-  }
-  return e;
-}
-
-cli::CachedEvaluation infeasible_record() {
-  cli::CachedEvaluation e;
-  e.score.constraint_cost = 7;
-  e.waypoints.assign(11, evaluate::WaypointStatus::ok);
-  e.waypoints[0] = evaluate::WaypointStatus::unreachable;
-  e.waypoints[5] = evaluate::WaypointStatus::colliding;
-  e.waypoints[10] = evaluate::WaypointStatus::colliding;
-  e.cut_segments.assign(10, 0);
-  e.cut_segments[2] = e.cut_segments[9] = 1;
-  return e;
-}
-
-TEST(EvaluationRecord, FeasibleRoundTripsBitForBit) {
-  const cli::CachedEvaluation e = feasible_record();
-  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
-  EXPECT_EQ(bytes.size(), 8u + 11u * 48u + 32u);
-  const auto back = cli::decode_evaluation(bytes);
-  ASSERT_TRUE(back);
-  expect_same(*back, e);
-  const auto score = cli::decode_evaluation_score(bytes, 11);
-  ASSERT_TRUE(score);
-  EXPECT_EQ(bits(score->total), bits(e.score.total));
-  EXPECT_EQ(bits(score->manipulability), bits(e.score.manipulability));
-  EXPECT_FALSE(cli::decode_evaluation_score(bytes, 10));  // another trajectory's length
-  // Little-endian whatever the host: the format byte, then the flags (objectives, path).
-  EXPECT_EQ(bytes[0], '\x02');
-  EXPECT_EQ(bytes[1], '\x03');
-  EXPECT_EQ(bytes.substr(6, 2), std::string("\x0b\x00", 2));
-}
-
-TEST(EvaluationRecord, InfeasibleIsSmallAndRoundTrips) {
-  const cli::CachedEvaluation e = infeasible_record();
-  const std::string bytes = cli::encode_evaluation(e.score, e.detail());
-  EXPECT_EQ(bytes.size(), 8u + 3u + 2u);  // header, 2-bit statuses, cut bits; no objectives
-  const auto back = cli::decode_evaluation(bytes);
-  ASSERT_TRUE(back);
-  expect_same(*back, e);
-  EXPECT_EQ(bits(back->score.total), bits(evaluate::GraspScore::kInfinityCost));
-
-  // Only a failed approach: the header alone.
-  cli::CachedEvaluation approach;
-  approach.score.constraint_cost = 1;
-  approach.waypoints.assign(11, evaluate::WaypointStatus::ok);
-  approach.approach_failed = true;
-  const std::string small = cli::encode_evaluation(approach.score, approach.detail());
-  EXPECT_EQ(small.size(), 8u);
-  expect_same(*cli::decode_evaluation(small), approach);
-
-  // An infeasible score with unusual objectives keeps them.
-  cli::CachedEvaluation odd = infeasible_record();
-  odd.score.total = 5.0;
-  expect_same(*cli::decode_evaluation(cli::encode_evaluation(odd.score, odd.detail())), odd);
-}
-
-TEST(EvaluationRecord, TwoStepEncodingEqualsOneStep) {
-  const cli::CachedEvaluation e = feasible_record();
-  std::string out = "leftover bytes of an earlier record";
-  cli::begin_evaluation_record(e.detail(), out);
-  cli::finish_evaluation_record(e.score, out);
-  EXPECT_EQ(out, cli::encode_evaluation(e.score, e.detail()));
-}
-
-TEST(EvaluationRecord, RejectsInconsistentInput) {
-  cli::CachedEvaluation e = feasible_record();
-  e.path.pop_back();
-  EXPECT_THROW((void)cli::encode_evaluation(e.score, e.detail()), std::invalid_argument);
-  e = infeasible_record();
-  e.cut_segments.pop_back();
-  EXPECT_THROW((void)cli::encode_evaluation(e.score, e.detail()), std::invalid_argument);
-  e = infeasible_record();
-  e.score.constraint_cost = -1;
-  EXPECT_THROW((void)cli::encode_evaluation(e.score, e.detail()), std::invalid_argument);
-}
-
-TEST(EvaluationRecord, TruncatedOrGarbageValuesAreMisses) {
-  for (const cli::CachedEvaluation& e : {feasible_record(), infeasible_record()}) {
-    const std::string bytes = cli::encode_evaluation(e.score, e.detail());
-    for (std::size_t n = 0; n < bytes.size(); ++n) {
-      EXPECT_FALSE(cli::decode_evaluation(bytes.substr(0, n))) << n;
-      EXPECT_FALSE(cli::decode_evaluation_score(bytes.substr(0, n), 11)) << n;
-    }
-    EXPECT_FALSE(cli::decode_evaluation(bytes + '\0'));
-    std::string other_format = bytes;
-    other_format[0] = '\x01';
-    EXPECT_FALSE(cli::decode_evaluation(other_format));
-    std::string unknown_flag = bytes;
-    unknown_flag[1] = static_cast<char>(unknown_flag[1] | 0x20);
-    EXPECT_FALSE(cli::decode_evaluation(unknown_flag));
-  }
-  // A status code 3 and a set padding bit.
-  const cli::CachedEvaluation e = infeasible_record();
-  std::string bytes = cli::encode_evaluation(e.score, e.detail());
-  std::string bad_status = bytes;
-  bad_status[8] = static_cast<char>(bad_status[8] | 0x0c);
-  EXPECT_FALSE(cli::decode_evaluation(bad_status));
-  std::string padding = bytes;
-  padding[10] = static_cast<char>(padding[10] | 0x80);
-  EXPECT_FALSE(cli::decode_evaluation(padding));
-  // The old 41-byte score format, and empty values.
-  EXPECT_FALSE(cli::decode_evaluation(std::string(41, '\0').replace(0, 1, "\x01")));
-  EXPECT_FALSE(cli::decode_evaluation(""));
-
-  // Random bytes, and random single-byte changes of good records: never a crash, and whatever
-  // decodes is a value the encoder writes (it encodes back to the same bytes).
-  std::mt19937_64 rng(11);
-  std::vector<std::string> inputs;
-  for (int k = 0; k < 2000; ++k) {
-    std::string junk(rng() % 64, '\0');
-    for (auto& c : junk) c = static_cast<char>(rng());
-    if (!junk.empty() && k % 2 == 0) junk[0] = '\x02';
-    inputs.push_back(junk);
-  }
-  for (const cli::CachedEvaluation& good : {feasible_record(), infeasible_record()}) {
-    const std::string clean = cli::encode_evaluation(good.score, good.detail());
-    for (int k = 0; k < 2000; ++k) {
-      std::string changed = clean;
-      changed[rng() % changed.size()] = static_cast<char>(rng());
-      inputs.push_back(changed);
-    }
-  }
-  for (const std::string& input : inputs) {
-    const auto decoded = cli::decode_evaluation(input);
-    if (decoded) {
-      EXPECT_EQ(cli::encode_evaluation(decoded->score, decoded->detail()), input);
-    }
-  }
-}
-
 TEST(DeformationRecord, RoundTripsBitForBitAndRejectsOtherBytes) {
   fea::PositionDeformation d;
   d.max_deform_mm = {0.0, 0.1 + 0.2, 1e-310, -0.0, std::nextafter(2.0, 3.0)};
@@ -264,44 +161,6 @@ TEST(DeformationRecord, RoundTripsBitForBitAndRejectsOtherBytes) {
   for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_FALSE(cli::decode_deformation(bytes.substr(0, n), 5)) << n;
   EXPECT_FALSE(cli::decode_deformation(bytes + '\0', 5));
   EXPECT_FALSE(cli::decode_deformation("\x02" + bytes.substr(1), 5));
-}
-
-TEST(EvaluationRecord, RealEvaluationsRoundTrip) {
-  // Every kind of outcome the evaluator produces on a coarse Pipe1 grid, through the parallel
-  // evaluator's detail sink as the cache receives them.
-  const auto& c = pipe1();
-  parse::Order order = c.order;
-  order.grid.len_step_mm = 50;
-  order.grid.phi_step_deg = 30;
-  const evaluate::Problem problem(order, *c.robot, *c.cell);
-  std::vector<frame::GridGrasp> grasps;
-  for (std::uint64_t i = 0; i < problem.grid().size(); ++i) grasps.push_back(problem.grid().at(i));
-  std::vector<evaluate::GraspScore> scores(grasps.size());
-  std::vector<std::string> records(grasps.size());
-  evaluate::ParallelEvaluator evaluator(problem, 2);
-  evaluator.evaluate(grasps, {}, scores, [&](std::size_t i, const evaluate::EvaluationDetail& detail) {
-    cli::begin_evaluation_record(detail, records[i]);
-  });
-  std::size_t feasible = 0;
-  evaluate::EvaluationWorkspace workspace(problem);
-  for (std::size_t i = 0; i < grasps.size(); ++i) {
-    cli::finish_evaluation_record(scores[i], records[i]);
-    const auto back = cli::decode_evaluation(records[i]);
-    ASSERT_TRUE(back) << i;
-    const evaluate::GraspScore fresh = evaluate::evaluate(problem, workspace, grasps[i]).score;
-    cli::CachedEvaluation want;
-    want.score = fresh;
-    const evaluate::EvaluationDetail detail = evaluate::last_detail(workspace);
-    want.path.assign(detail.path.begin(), detail.path.end());
-    want.waypoints.assign(detail.waypoints.begin(), detail.waypoints.end());
-    want.cut_segments.assign(detail.cut_segments.begin(), detail.cut_segments.end());
-    want.approach_failed = detail.approach_failed;
-    expect_same(*back, want);
-    EXPECT_EQ(back->path.empty(), !fresh.feasible());
-    feasible += fresh.feasible() ? 1 : 0;
-  }
-  EXPECT_GT(feasible, 0u);
-  EXPECT_LT(feasible, grasps.size());
 }
 
 }  // namespace

@@ -73,10 +73,14 @@ void expect_same_result(const cli::OrderRunOutcome& a, const cli::OrderRunOutcom
   EXPECT_EQ(a.run.evaluations, b.run.evaluations);
   EXPECT_EQ(a.report.score.constraint_cost, b.report.score.constraint_cost);
   EXPECT_EQ(bits(a.report.score.total), bits(b.report.score.total));
-  EXPECT_EQ(bits(a.report.score.deformation_mm), bits(b.report.score.deformation_mm));
+  for (std::size_t k = 0; k < evaluate::kObjectiveCount; ++k) {
+    EXPECT_EQ(bits(a.report.score.objectives[k]), bits(b.report.score.objectives[k])) << k;
+  }
   ASSERT_EQ(a.report.waypoints.size(), b.report.waypoints.size());
   for (std::size_t i = 0; i < a.report.waypoints.size(); ++i) {
-    EXPECT_EQ(bits(a.report.waypoints[i].max_deformation_mm), bits(b.report.waypoints[i].max_deformation_mm)) << i;
+    for (std::size_t k = 0; k < evaluate::kObjectiveCount; ++k) {
+      EXPECT_EQ(bits(a.report.waypoints[i].terms[k]), bits(b.report.waypoints[i].terms[k])) << i;
+    }
     EXPECT_EQ(a.report.waypoints[i].joints, b.report.waypoints[i].joints) << i;
   }
 }
@@ -118,18 +122,18 @@ TEST_F(OrderRunCache, StoredRecordsHoldWhatAFreshEvaluationFinds) {
   (void)run(file, &store_);
   const cli::OrderContext context = cli::load_order_context(file, {});
   const evaluate::Problem& problem = *context.problem;
-  const std::string key = cli::context_key(context.order, *context.robot, *context.cell, false);
+  const std::string key = cli::context_key(problem, false);
   evaluate::EvaluationWorkspace workspace(problem);
   fea::DeformationWorkspace fea;
   std::size_t feasible = 0, grasps = 0, positions = 0;
   for (const cache::Record& record : store_.dump()) {
     if (record.kind == cache::RecordKind::grasp_evaluation) {
       ASSERT_EQ(record.context, key);
-      const auto cached = cli::decode_evaluation(record.value);
+      const auto cached = evaluate::decode_evaluation(record.value, problem.robot().joint_count());
       ASSERT_TRUE(cached);
       const frame::GridGrasp g = problem.grid().at(static_cast<std::uint64_t>(record.index));
       const evaluate::GraspScore fresh = evaluate::evaluate(problem, workspace, g).score;
-      EXPECT_EQ(cli::encode_evaluation(fresh, evaluate::last_detail(workspace)), record.value) << record.index;
+      EXPECT_EQ(evaluate::encode_evaluation(fresh, evaluate::last_detail(workspace)), record.value) << record.index;
       feasible += fresh.feasible() ? 1 : 0;
       ++grasps;
     } else {

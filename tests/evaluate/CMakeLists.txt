@@ -1,1 +1,2 @@
-pipegrasp_add_test(evaluate_tests SOURCES layered_path_test.cpp evaluator_test.cpp approach_test.cpp LIBS pipegrasp_evaluate)
+pipegrasp_add_test(evaluate_tests SOURCES layered_path_test.cpp evaluator_test.cpp approach_test.cpp
+                   evaluation_record_test.cpp objectives_test.cpp LIBS pipegrasp_evaluate yaml-cpp)

@@ -13,7 +13,7 @@ using test::kTwoWaypoints;
 using test::Scenario;
 
 TEST(Deb, FeasibleBeatsInfeasibleThenFewerViolationsThenLowerCost) {
-  GraspScore feasible_cheap{0, 1.0, 0, 0, 0}, feasible_dear{0, 2.0, 0, 0, 0};
+  GraspScore feasible_cheap{0, 1.0}, feasible_dear{0, 2.0};
   GraspScore one{1}, three{3};
   EXPECT_TRUE(better(feasible_dear, one));
   EXPECT_FALSE(better(one, feasible_dear));
@@ -54,15 +54,15 @@ TEST(Evaluator, ObjectivesMatchAHandComputationOnTwoWaypoints) {
     const auto& q1 = report.waypoints[1].joints;
     double o1 = 0;
     for (std::size_t j = 0; j < 6; ++j) o1 += (q1[j] - q0[j]) * (q1[j] - q0[j]);
-    EXPECT_NEAR(e.score.joint_motion, o1, 1e-12);
+    EXPECT_NEAR(e.score.objectives[Objective::joint_motion], o1, 1e-12);
     const Eigen::Vector3d u = (report.waypoints[1].tcp_pose.translation() -
                                report.waypoints[0].tcp_pose.translation()).normalized();
     const Eigen::Matrix<double, 3, 6> jv = numeric_jv(scenario.robot(), q1);
     const double alpha = 1.0 / std::sqrt(u.dot(jv * jv.transpose() * u));
-    EXPECT_NEAR(e.score.manipulability, alpha, 1e-6 * alpha);
-    EXPECT_NEAR(report.waypoints[1].force_manipulability, e.score.manipulability, 1e-15);
-    EXPECT_NEAR(e.score.deformation_mm, report.waypoints[1].max_deformation_mm, 1e-15);
-    EXPECT_NEAR(e.score.total, 0.5 * o1 + 0.2 * e.score.deformation_mm + 0.3 * e.score.manipulability,
+    EXPECT_NEAR(e.score.objectives[Objective::manipulability], alpha, 1e-6 * alpha);
+    EXPECT_NEAR(report.waypoints[1].terms[Objective::manipulability], e.score.objectives[Objective::manipulability], 1e-15);
+    EXPECT_NEAR(e.score.objectives[Objective::deformation], report.waypoints[1].terms[Objective::deformation], 1e-15);
+    EXPECT_NEAR(e.score.total, 0.5 * o1 + 0.2 * e.score.objectives[Objective::deformation] + 0.3 * e.score.objectives[Objective::manipulability],
                 1e-9 * e.score.total);
     // The chosen pair is the cheapest pair of collision-free IK solutions.
     kinematics::IkSolutions first, second;
@@ -84,7 +84,7 @@ TEST(Evaluator, ObjectivesMatchAHandComputationOnTwoWaypoints) {
         best = std::min(best, 0.5 * d + 0.3 / std::sqrt(u.dot(jb * jb.transpose() * u)));
       }
     }
-    EXPECT_NEAR(e.score.total - 0.2 * e.score.deformation_mm, best, 1e-6 * best);
+    EXPECT_NEAR(e.score.total - 0.2 * e.score.objectives[Objective::deformation], best, 1e-6 * best);
   }
   EXPECT_GT(feasible, 0);
 }
@@ -177,7 +177,7 @@ TEST(Evaluator, DeterministicAcrossThreadsAndWorkspaces) {
   for (std::uint64_t i = 0; i < n; ++i) {
     EXPECT_EQ(serial[i].constraint_cost, parallel[i].constraint_cost);
     EXPECT_EQ(serial[i].total, parallel[i].total);  // bit-identical
-    EXPECT_EQ(serial[i].joint_motion, parallel[i].joint_motion);
+    EXPECT_EQ(serial[i].objectives, parallel[i].objectives);
   }
 }
 

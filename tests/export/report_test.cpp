@@ -26,10 +26,9 @@ ReportData feasible_data() {
   d.algorithm = "bees";
   d.grasp_label = "S1:100:-90:0";
   d.total = 1.25;
-  d.joint_motion = 0.5;
-  d.deformation_mm = 0.8;
-  d.manipulability = 2.0;
-  d.weights = {0.5, 0.2, 0.3};
+  d.objectives = {{"joint_motion", "O1", "joint motion", "rad²", 0.5, 0.5, false},
+                  {"deformation", "O2", "deformation", "mm", 0.8, 0.2, true},
+                  {"manipulability", "O3", "force manipulability", "rad/m", 2.0, 0.3, true}};
   d.evaluations = 120;
   d.approach_status = "ok";
   d.approach_distance_mm = 100;
@@ -39,8 +38,7 @@ ReportData feasible_data() {
     w.ik_solutions = 8;
     w.free_solutions = 4;
     w.joints_rad = std::vector<double>{0.1 * i, -0.2, 0.3, 0.0, 0.5, -0.1 * i};
-    w.max_deformation_mm = i == 0 ? 0.0 : 0.1 * i;
-    w.force_manipulability = i == 0 ? 0.0 : 1.0 + 0.1 * i;
+    w.objective_values = {i == 0 ? 0.0 : 0.01 * i, i == 0 ? 0.0 : 0.1 * i, i == 0 ? 0.0 : 1.0 + 0.1 * i};
     d.waypoints.push_back(w);
   }
   for (int k = 0; k < 5; ++k) {

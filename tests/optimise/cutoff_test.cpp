@@ -67,7 +67,7 @@ TEST(Cutoffs, BoundedEvaluationsLeaveBeesAndPsoRunsUnchanged) {
     const OptimiserResult with = optimise(problem.pipe(), problem.grid(), s, real.evaluator(true, &bounded));
     const OptimiserResult without = optimise(problem.pipe(), problem.grid(), s, real.evaluator(false, &never));
     test::expect_same_result(with, without);
-    EXPECT_EQ(with.score.joint_motion, without.score.joint_motion);
+    EXPECT_EQ(with.score.objectives, without.score.objectives);
     EXPECT_GT(bounded, 0);
     EXPECT_EQ(never, 0);
   }

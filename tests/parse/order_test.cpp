@@ -22,7 +22,8 @@ TEST(Order, LoadsThePapersPipes) {
   // Waypoint 10: yaw 90°, pitch 30°.
   const Eigen::Matrix3d expected = rotation_from_rpy(0, deg_to_rad(30), deg_to_rad(90));
   EXPECT_TRUE(order.trajectory[10].linear().isApprox(expected, 1e-15));
-  EXPECT_NEAR(order.objective.weights[0], 0.5876, 1e-4);
+  ASSERT_EQ(order.objective.ahp_weights.size(), 3u);
+  EXPECT_NEAR(order.objective.ahp_weights[0], 0.5876, 1e-4);
   EXPECT_NEAR(order.objective.ahp_consistency_ratio, 0.0079, 5e-5);
   EXPECT_EQ(order.collision.safety_distance_m, 0.010);
   EXPECT_EQ(order.fea.max_element_m, 0.025);

@@ -1,0 +1,71 @@
+#include "evaluate/problem_settings.hpp"
+
+namespace pipegrasp::evaluate {
+
+ProblemSettings problem_settings(const parse::Order& order) {
+  return ProblemSettings{order.pipe,      order.trajectory, order.grid, weights_of(order.objective),
+                         order.collision, order.fea,        order.approach};
+}
+
+void write_pipe_key(const frame::PipeFrame& pipe, KeyWriter& key) {
+  key.label("materials");
+  key.count(pipe.materials().size());
+  for (const auto& m : pipe.materials()) {
+    key.real(m.density_kg_m3);
+    key.real(m.youngs_modulus_pa);
+    key.real(m.shear_modulus_pa);
+  }
+  key.label("nodes");
+  key.count(pipe.nodes().size());
+  for (const auto& n : pipe.nodes()) key.reals(std::span<const double>(n.position.data(), 3));
+  key.label("sections");
+  key.count(pipe.sections().size());
+  for (const auto& s : pipe.sections()) {
+    key.integer(s.from);
+    key.integer(s.to);
+    key.integer(s.material);
+    key.real(s.outer_diameter_m);
+    key.real(s.inner_diameter_m);
+  }
+}
+
+void write_key(const ProblemSettings& settings, KeyWriter& key) {
+  // Every field, by name: a field added to ProblemSettings stops this from compiling until it
+  // is written here too.
+  const auto& [pipe, trajectory, grid, weights, collision, fea, approach] = settings;
+  write_pipe_key(pipe, key);
+  key.label("trajectory");
+  key.count(trajectory.size());
+  for (const auto& pose : trajectory) {
+    const Eigen::Matrix4d m = pose.matrix();
+    key.reals(std::span<const double>(m.data(), 16));
+  }
+  {
+    const auto& [safety_distance_m, max_joint_step_rad] = collision;
+    key.label("safety_distance_m");
+    key.real(safety_distance_m);
+    key.label("max_joint_step_rad");
+    key.real(max_joint_step_rad);
+  }
+  {
+    const auto& [max_element_m] = fea;
+    key.label("fea_max_element_m");
+    key.real(max_element_m);
+  }
+  key.label("weights");
+  key.reals(weights.value);
+  {
+    const auto& [len_step_mm, phi_step_deg] = grid;
+    key.label("grid");
+    key.real(len_step_mm);
+    key.real(phi_step_deg);
+  }
+  {
+    const auto& [distance_m, checked] = approach;
+    key.label("approach");
+    key.real(distance_m);
+    key.boolean(checked);
+  }
+}
+
+}  // namespace pipegrasp::evaluate
