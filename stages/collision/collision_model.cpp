@@ -679,7 +679,7 @@ struct CollisionWorkspace::State {
 };
 
 CollisionWorkspace::CollisionWorkspace(const CollisionModel& model)
-    : state_(std::make_unique<State>(model.impl())) {}
+    : state_(std::make_unique<State>(*model.impl_)) {}
 CollisionWorkspace::~CollisionWorkspace() = default;
 CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
 

@@ -101,10 +101,9 @@ class CollisionModel {
   /// Number of body pairs and body–obstacle pairs checked (allowed pairs excluded).
   std::size_t checked_pair_count() const;
 
-  struct Impl;
-  const Impl& impl() const noexcept { return *impl_; }
-
  private:
+  friend class CollisionWorkspace;
+  struct Impl;
   std::shared_ptr<const Impl> impl_;
 };
 

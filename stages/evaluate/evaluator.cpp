@@ -18,8 +18,6 @@ collision::Phase segment_phase(std::size_t i) {  // segment from waypoint i−1 
   return i == 1 ? collision::Phase::leaving_fixture : collision::Phase::carrying;
 }
 
-enum EdgeStatus : std::uint8_t { kUnknown = 0, kPasses = 1, kFails = 2 };
-
 }  // namespace
 
 bool better(const GraspScore& a, const GraspScore& b) noexcept {
@@ -58,14 +56,11 @@ struct EvaluationWorkspace::State {
   kinematics::IkSolutions ik;
   std::vector<Eigen::Isometry3d> tcp;              // T_e,i
   std::vector<Eigen::Vector3d> direction;          // u_i (zero: no translation)
-  std::vector<kinematics::Joints> candidates;      // IK solutions, all waypoints
-  std::vector<int> candidate_begin;
-  std::vector<kinematics::Joints> vertices;        // IK solutions, all waypoints
-  std::vector<std::uint8_t> vertex_state;          // EdgeStatus of each vertex's own check
+  // The IK graph: layer i holds waypoint i's IK solutions, vertices[layer_begin[i] + v].
+  std::vector<kinematics::Joints> vertices;
   std::vector<int> layer_begin;
   std::vector<double> vertex_cost;                 // per vertex: Σ w_k · vertex term k
-  std::vector<std::uint8_t> edges;                 // per layer pair, k_{i−1} × k_i
-  std::vector<std::size_t> edge_begin;
+  LazyGraph graph;                                 // the checks made on it
   std::vector<double> failed_at_t;                 // per layer pair: where its last edge failed
   std::vector<int> path;
   std::vector<kinematics::Joints> chosen;          // configuration per waypoint
@@ -85,9 +80,7 @@ struct EvaluationWorkspace::State {
     const std::size_t n = p.waypoint_count();
     tcp.resize(n);
     direction.resize(n);
-    candidate_begin.resize(n + 1);
     layer_begin.resize(n + 1);
-    edge_begin.resize(n + 1);
     failed_at_t.assign(n, -1.0);
     path.resize(n);
     chosen.resize(n);
@@ -104,12 +97,19 @@ struct EvaluationWorkspace::State {
   }
 };
 
+// What the evaluation functions see of a workspace.
+struct detail::WorkspaceAccess {
+  using State = EvaluationWorkspace::State;
+  static State& state(EvaluationWorkspace& w) noexcept { return *w.state_; }
+  static const State& state(const EvaluationWorkspace& w) noexcept { return *w.state_; }
+};
+
 EvaluationWorkspace::EvaluationWorkspace(const Problem& problem)
     : state_(std::make_unique<State>(problem)) {}
 EvaluationWorkspace::~EvaluationWorkspace() = default;
 
 EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept {
-  const auto& s = workspace.state();
+  const auto& s = detail::WorkspaceAccess::state(workspace);
   EvaluationDetail detail;
   if (s.feasible) detail.path = std::span<const kinematics::Joints>(s.chosen);
   detail.waypoints = std::span<const WaypointStatus>(s.status);
@@ -121,7 +121,7 @@ EvaluationWorkspace::EvaluationWorkspace(EvaluationWorkspace&&) noexcept = defau
 
 namespace {
 
-using State = EvaluationWorkspace::State;
+using State = detail::WorkspaceAccess::State;
 
 // The vertex objectives' terms of configuration q reached by travelling along u.
 ObjectiveVector vertex_terms_at(State& s, const kinematics::Joints& q, const Eigen::Vector3d& u) {
@@ -140,87 +140,56 @@ double position_cost_of(State& s, const frame::GridGrasp& g) {
                        position_input(s.problem->deformation_memo().get(grasp.section, grasp.len_m, s.fea)));
 }
 
-std::uint8_t& edge(State& s, std::size_t i, int u, int v) {
-  const int width = s.layer_begin[i + 1] - s.layer_begin[i];
-  return s.edges[s.edge_begin[i] + static_cast<std::size_t>(u * width + v)];
+const kinematics::Joints& vertex_q(const State& s, std::size_t i, int v) {
+  return s.vertices[static_cast<std::size_t>(s.layer_begin[i] + v)];
 }
 
-// Without a contact to report, the sweep first tries the state where the layer pair's last
-// edge failed: the edges between two layers tend to run into the same obstacle at the same
-// point of the motion.
-bool edge_passes(State& s, std::size_t i, int u, int v, collision::Contact* contact, int& checked) {
-  std::uint8_t& status = edge(s, i, u, v);
-  if (status == kUnknown) {
-    ++checked;
-    const auto& a = s.vertices[static_cast<std::size_t>(s.layer_begin[i - 1] + u)];
-    const auto& b = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + v)];
-    collision::SweepHint hint{s.failed_at_t[i], -1};
-    status = s.collision.segment_free(a, b, segment_phase(i), contact, nullptr, contact ? nullptr : &hint) ? kPasses : kFails;
-    if (status == kFails && !contact) s.failed_at_t[i] = hint.failed_at_t;
-  }
-  return status == kPasses;
-}
-
+// The collision check of vertex v of layer i (the graph remembers it).
 bool vertex_free(State& s, std::size_t i, int v, collision::Contact* contact) {
-  std::uint8_t& state = s.vertex_state[static_cast<std::size_t>(v)];
-  if (state == kUnknown) {
-    state = s.collision.configuration_free(s.vertices[static_cast<std::size_t>(v)], waypoint_phase(i), contact)
-                ? kPasses
-                : kFails;
-  }
-  return state == kPasses;
+  return s.collision.configuration_free(vertex_q(s, i, v), waypoint_phase(i), contact);
 }
 
-// Segments that every path must cross in collision: forward reachability over the free
-// vertices (all checked by now) through passing edges; where it dies, the segment is cut and
-// reachability restarts from the layer's free vertices.
+// The collision check of the motion from vertex u of layer i − 1 to vertex v of layer i. Without
+// a contact to report, the sweep first tries the state where the layer pair's last edge failed:
+// the edges between two layers tend to run into the same obstacle at the same point of the
+// motion.
+bool edge_free(State& s, std::size_t i, int u, int v, collision::Contact* contact) {
+  const auto& a = vertex_q(s, i - 1, u);
+  const auto& b = vertex_q(s, i, v);
+  if (contact) return s.collision.segment_free(a, b, segment_phase(i), contact);
+  collision::SweepHint hint{s.failed_at_t[i], -1};
+  const bool free = s.collision.segment_free(a, b, segment_phase(i), nullptr, nullptr, &hint);
+  if (!free) s.failed_at_t[i] = hint.failed_at_t;
+  return free;
+}
+
+// Segments that every path must cross in collision (count_cut_layers), with the first colliding
+// pair checked for each when a report wants it.
 int count_cut_segments(State& s, GraspReport* report, int& checked) {
-  const std::size_t n = s.problem->waypoint_count();
   const auto& model = s.problem->collision_model();
-  auto restart = [&](std::size_t i) {
-    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
-      s.reachable[static_cast<std::size_t>(v)] = s.vertex_state[static_cast<std::size_t>(v)] == kPasses ? 1 : 0;
+  std::size_t contact_layer = 0;  // the layer pair first_contact belongs to; 0: none
+  collision::Contact first_contact;
+  auto check = [&](std::size_t i, int u, int v) {
+    ++checked;
+    if (!report) return edge_free(s, i, u, v, nullptr);
+    collision::Contact contact;
+    const bool free = edge_free(s, i, u, v, &contact);
+    if (!free && contact_layer != i && contact.body >= 0) {
+      first_contact = contact;
+      contact_layer = i;
     }
+    return free;
   };
-  s.reachable.assign(s.vertices.size(), 0);
-  restart(0);
-  int cuts = 0;
+  auto on_cut = [&](std::size_t i) {
+    s.cut[i - 1] = 1;
+    if (!report) return;
+    std::ostringstream text;
+    text << "segment " << i - 1 << "->" << i << ": "
+         << (contact_layer == i ? model.describe(first_contact) : std::string("every motion collides"));
+    report->cut_segments.push_back(text.str());
+  };
   s.cut_examined = true;
-  for (std::size_t i = 1; i < n; ++i) {
-    bool any = false;
-    collision::Contact first_contact;
-    bool have_contact = false;
-    const int width_prev = s.layer_begin[i] - s.layer_begin[i - 1];
-    const int width = s.layer_begin[i + 1] - s.layer_begin[i];
-    for (int v = 0; v < width; ++v) {
-      if (s.vertex_state[static_cast<std::size_t>(s.layer_begin[i] + v)] != kPasses) continue;
-      for (int u = 0; u < width_prev; ++u) {
-        if (!s.reachable[static_cast<std::size_t>(s.layer_begin[i - 1] + u)]) continue;
-        collision::Contact contact;
-        if (edge_passes(s, i, u, v, report ? &contact : nullptr, checked)) {
-          s.reachable[static_cast<std::size_t>(s.layer_begin[i] + v)] = 1;
-          any = true;
-          break;
-        }
-        if (!have_contact && contact.body >= 0) {
-          first_contact = contact;
-          have_contact = true;
-        }
-      }
-    }
-    if (!any) {
-      ++cuts;
-      s.cut[i - 1] = 1;
-      if (report) {
-        std::ostringstream text;
-        text << "segment " << i - 1 << "->" << i << ": "
-             << (have_contact ? model.describe(first_contact) : std::string("every motion collides"));
-        report->cut_segments.push_back(text.str());
-      }
-      restart(i);
-    }
-  }
-  return cuts;
+  return count_cut_layers(s.graph, check, on_cut, s.reachable);
 }
 
 Evaluation infeasible(int constraint_cost, GraspReport* report) {
@@ -362,21 +331,21 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
 }
 
 
-// IK for every waypoint into s.candidates; returns 2 per waypoint without a solution.
+// Every waypoint's IK solutions as the IK graph's layers; returns 2 per waypoint without one.
 int solve_all_ik(State& s) {
   const std::size_t n = s.problem->waypoint_count();
   int cost = 0;
-  s.candidates.clear();
+  s.vertices.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    s.candidate_begin[i] = static_cast<int>(s.candidates.size());
+    s.layer_begin[i] = static_cast<int>(s.vertices.size());
     kinematics::solve_ik(s.problem->robot(), s.tcp[i], s.ik);
-    s.candidates.insert(s.candidates.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
+    s.vertices.insert(s.vertices.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
     if (s.ik.count == 0) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
     }
   }
-  s.candidate_begin[n] = static_cast<int>(s.candidates.size());
+  s.layer_begin[n] = static_cast<int>(s.vertices.size());
   return cost;
 }
 
@@ -410,12 +379,10 @@ struct PathCosts {
 }  // namespace
 
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g) {
-  State& s = workspace.state();
+  State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
   fill_poses(s, g, nullptr);
   if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
-  s.vertices.assign(s.candidates.begin(), s.candidates.end());
-  for (std::size_t i = 0; i <= n; ++i) s.layer_begin[i] = s.candidate_begin[i];
   compute_vertex_costs(s);
   const PathCosts costs{s, problem.weights()};
   const double path = shortest_layered_path(
@@ -429,7 +396,7 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
 Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
                     const frame::GridGrasp& g, const EvaluationOptions& options,
                     GraspReport* report) {
-  State& s = workspace.state();
+  State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
   const auto& model = problem.collision_model();
   if (report) {
@@ -445,35 +412,35 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   int cost = solve_all_ik(s);
   if (report) {
     for (std::size_t i = 0; i < n; ++i) {
-      report->waypoints[i].ik_solutions = s.candidate_begin[i + 1] - s.candidate_begin[i];
+      report->waypoints[i].ik_solutions = s.layer_begin[i + 1] - s.layer_begin[i];
       if (report->waypoints[i].ik_solutions == 0) report->waypoints[i].status = WaypointStatus::unreachable;
     }
   }
 
   // The IK graph holds every solution; a vertex's collision check waits until a candidate
-  // path runs through it (kUnknown until then). Eagerly, all at once, only when an
-  // unreachable waypoint has already made the grasp infeasible (Cost(C) then needs just
-  // whether each other waypoint has a free solution) or when a report wants every count.
-  s.vertices.assign(s.candidates.begin(), s.candidates.end());
-  for (std::size_t i = 0; i <= n; ++i) s.layer_begin[i] = s.candidate_begin[i];
-  s.vertex_state.assign(s.vertices.size(), kUnknown);
+  // path runs through it. Eagerly, all at once, only when an unreachable waypoint has already
+  // made the grasp infeasible (Cost(C) then needs just whether each other waypoint has a free
+  // solution) or when a report wants every count.
+  const std::span<const int> layers(s.layer_begin.data(), n + 1);
+  s.graph.reset(layers);
+  auto vertex_check = [&](std::size_t i, int v) { return vertex_free(s, i, v, nullptr); };
   if (cost > 0 || report) {
     for (std::size_t i = 0; i < n; ++i) {
-      const int begin = s.layer_begin[i], end = s.layer_begin[i + 1];
-      if (begin == end) continue;
       int free = 0;
       collision::Contact first_contact;
-      for (int v = begin; v < end; ++v) {
-        if (vertex_free(s, i, v, free == 0 ? &first_contact : nullptr)) {
+      for (int v = 0; v < s.graph.width(i); ++v) {
+        const bool passes = s.graph.vertex_passes(
+            i, v, [&](std::size_t, int) { return vertex_free(s, i, v, free == 0 ? &first_contact : nullptr); });
+        if (passes) {
           ++free;
           if (!report) break;
         }
       }
-      if (free == 0) {
+      if (s.graph.width(i) > 0 && free == 0) {
         cost += 1;
         s.status[i] = WaypointStatus::colliding;
       }
-      if (report) {
+      if (report && s.graph.width(i) > 0) {
         report->waypoints[i].free_solutions = free;
         if (free == 0) {
           report->waypoints[i].status = WaypointStatus::colliding;
@@ -486,57 +453,36 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
 
   const ObjectiveVector& w = problem.weights();
   compute_vertex_costs(s);
-  std::size_t edge_count = 0;
-  s.edge_begin[0] = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    s.edge_begin[i] = edge_count;
-    edge_count += static_cast<std::size_t>(s.layer_begin[i] - s.layer_begin[i - 1]) *
-                  static_cast<std::size_t>(s.layer_begin[i + 1] - s.layer_begin[i]);
-  }
-  s.edges.assign(edge_count, kUnknown);
   std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
-
-  const std::span<const int> layers(s.layer_begin.data(), n + 1);
   const PathCosts costs{s, w};
   auto vertex_cost = [&](int i, int v) { return costs.vertex(i, v); };
   auto edge_cost = [&](int i, int u, int v) { return costs.edge(i, u, v); };
-  auto usable = [&](int i, int u, int v) {
-    const auto ui = static_cast<std::size_t>(i);
-    return s.vertex_state[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)] != kFails &&
-           s.vertex_state[static_cast<std::size_t>(s.layer_begin[ui] + v)] != kFails &&
-           edge(s, ui, u, v) != kFails;
-  };
 
-  // Search, check the path's vertices, then its edges; drop what fails and search again. Every
-  // search's cost is a lower bound on the total (removing vertices and edges never makes the
-  // cheapest path cheaper), so the cutoff may end the evaluation after any of them.
-  const double position_part = options.cutoff < GraspScore::kInfinityCost ? position_cost_of(s, g) : 0.0;
+  // Every search's cost is a lower bound on the total, so the cutoff may end the evaluation
+  // after any of them.
+  const bool has_cutoff = options.cutoff < GraspScore::kInfinityCost;
+  const double position_part = has_cutoff ? position_cost_of(s, g) : 0.0;
   int checked = 0;
-  double path_cost = kInfinity;
-  while (true) {
-    path_cost = shortest_layered_path(layers, vertex_cost, edge_cost, usable, s.path_workspace, s.path);
-    if (path_cost == kInfinity) break;
-    if (options.cutoff < GraspScore::kInfinityCost && !(path_cost + position_part < options.cutoff)) {
-      Evaluation result;
-      result.score.bounded = true;
-      result.score.total = path_cost + position_part;
-      return result;
-    }
-    bool all_pass = true;
-    for (std::size_t i = 0; i < n && all_pass; ++i) {
-      all_pass = vertex_free(s, i, s.layer_begin[i] + s.path[i], nullptr);
-    }
-    for (std::size_t i = 1; i < n && all_pass; ++i) {
-      all_pass = edge_passes(s, i, s.path[i - 1], s.path[i], nullptr, checked);
-    }
-    if (all_pass) break;
+  auto edge_check = [&](std::size_t i, int u, int v) {
+    ++checked;
+    return edge_free(s, i, u, v, nullptr);
+  };
+  auto stop = [&](double path_cost) { return has_cutoff && !(path_cost + position_part < options.cutoff); };
+  bool stopped = false;
+  const double path_cost =
+      lazy_layered_search(s.graph, vertex_cost, edge_cost, vertex_check, edge_check, stop, s.path_workspace, s.path, &stopped);
+  if (stopped) {
+    Evaluation result;
+    result.score.bounded = true;
+    result.score.total = path_cost + position_part;
+    return result;
   }
   if (path_cost == kInfinity && !report) {
     // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
     // have a free solution), then, if every waypoint has one, every vertex for the cut count.
     for (std::size_t i = 0; i < n; ++i) {
       bool any = false;
-      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1] && !any; ++v) any = vertex_free(s, i, v, nullptr);
+      for (int v = 0; v < s.graph.width(i) && !any; ++v) any = s.graph.vertex_passes(i, v, vertex_check);
       if (!any) {
         cost += 1;
         s.status[i] = WaypointStatus::colliding;
@@ -544,7 +490,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     }
     if (cost > 0) return infeasible(cost, report);
     for (std::size_t i = 0; i < n; ++i) {
-      for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) vertex_free(s, i, v, nullptr);
+      for (int v = 0; v < s.graph.width(i); ++v) s.graph.vertex_passes(i, v, vertex_check);
     }
   }
   if (report) report->edges_checked = checked;

@@ -153,6 +153,10 @@ struct EvaluationOptions {
   double cutoff = GraspScore::kInfinityCost;
 };
 
+namespace detail {
+struct WorkspaceAccess;
+}
+
 /// Per-thread scratch for evaluations: IK buffers, the IK graph, collision and FEA workspaces.
 class EvaluationWorkspace {
  public:
@@ -160,11 +164,9 @@ class EvaluationWorkspace {
   ~EvaluationWorkspace();
   EvaluationWorkspace(EvaluationWorkspace&&) noexcept;
 
-  struct State;
-  State& state() noexcept { return *state_; }
-  const State& state() const noexcept { return *state_; }
-
  private:
+  friend struct detail::WorkspaceAccess;
+  struct State;
   std::unique_ptr<State> state_;
 };
 
