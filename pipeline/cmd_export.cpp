@@ -41,15 +41,18 @@ void add_export_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("export", "Write the robot program (or report.html) of a result.json");
   cmd->add_option("RESULT", options->result, "result.json of a run")->required();
   std::string formats;
-  for (const auto f : exporter::export_formats()) formats += std::string(f) + " | ";
-  cmd->add_option("--format", options->format, formats + "report")->required();
+  for (const exporter::ExportFormat& f : exporter::export_formats()) formats += std::string(f.name) + " | ";
+  cmd->add_option("--format", options->format, formats + std::string(kReportFormat))->required();
   cmd->add_option("--order", options->order, "the order file (default: the result's order_file)");
   cmd->add_option("--out", options->out, "output directory (default: the result's directory)");
   cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");
   cmd->callback([options] {
     const std::string& format = options->format;
-    if (format != "report" && !exporter::is_export_format(format)) {
-      throw InputError({"<command line>"}, "--format", "expected one of urscript, krl, rapid, ros, csv, report, got '" + format + "'");
+    if (format != kReportFormat && !exporter::is_export_format(format)) {
+      std::string names;
+      for (const exporter::ExportFormat& f : exporter::export_formats()) names += std::string(f.name) + ", ";
+      throw InputError({"<command line>"}, "--format",
+                       "expected one of " + names + std::string(kReportFormat) + ", got '" + format + "'");
     }
     const nlohmann::ordered_json result = read_result(options->result);
     if (!result.is_object() || !result.contains("order") || !result.contains("grasp") || !result.contains("waypoints")) {
@@ -74,7 +77,7 @@ void add_export_command(CLI::App& app) {
     const fs::path out = options->out.empty() ? fs::path(options->result).parent_path() : fs::path(options->out);
 
     std::vector<exporter::ExportedFile> files;
-    if (format == "report") {
+    if (format == kReportFormat) {
       // The report needs every diagnostic, so the grasp is evaluated again (deterministic).
       evaluate::EvaluationWorkspace workspace(problem);
       evaluate::GraspReport report;

@@ -129,7 +129,7 @@ std::vector<std::filesystem::path> write_order_outputs(const OrderContext& conte
   bool want_report = false;
   bool have_programs = false;
   for (const auto& format : formats) {
-    if (format == "report") {
+    if (format == kReportFormat) {
       want_report = true;
       continue;
     }
@@ -141,7 +141,7 @@ std::vector<std::filesystem::path> write_order_outputs(const OrderContext& conte
     const exporter::Motion motion = job_motion(context, path, report.approach, "export");
     const std::string name = exporter::program_name_from(order.id);
     for (const auto& format : formats) {
-      if (format == "report") continue;
+      if (format == kReportFormat) continue;
       try {
         for (auto& file : exporter::export_program(context.problem->robot(), motion, format, name)) {
           files.push_back(std::move(file));

@@ -16,6 +16,10 @@
 
 namespace pipegrasp::cli {
 
+/// The one `export:` entry that is not a program format (exporter::export_formats()): the
+/// order's report.html.
+inline constexpr std::string_view kReportFormat = "report";
+
 /// The whole job of the optimised joint path `path` (one configuration per waypoint) with
 /// `planned`, its approach and retreat (evaluate/approach.hpp), stamped with default
 /// MotionSettings. Throws InputError (the order file's field `field`) when the approach or

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -61,7 +62,31 @@ bool is_keyword(std::string_view name) {
 bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 bool is_name_char(char c) { return is_letter(c) || (c >= '0' && c <= '9') || c == '_'; }
 
-std::string_view vendor_label(Vendor vendor) {
+}  // namespace
+
+std::span<const ExportFormat> export_formats() noexcept {
+  using Unit = ExportFormat::AngleUnit;
+  static const ExportFormat formats[] = {
+      {"urscript", Vendor::ur, Unit::radian, 0, 7, "a standard digital output of a UR controller", detail::write_urscript},
+      {"krl", Vendor::kuka, Unit::degree, 1, 4096, "a KRC4 output $OUT[n]", detail::write_krl},
+      {"rapid", Vendor::abb, Unit::degree, 0, std::numeric_limits<int>::max(), "an IRC5 signal doGripper<n>",
+       detail::write_rapid},
+      {"ros", std::nullopt, Unit::radian, 0, 0, "", detail::write_ros},
+      {"csv", std::nullopt, Unit::radian, 0, 0, "", detail::write_csv},
+  };
+  return formats;
+}
+
+const ExportFormat* find_export_format(std::string_view name) noexcept {
+  for (const ExportFormat& format : export_formats()) {
+    if (format.name == name) return &format;
+  }
+  return nullptr;
+}
+
+bool is_export_format(std::string_view format) noexcept { return find_export_format(format) != nullptr; }
+
+std::string_view vendor_label(ExportFormat::Vendor vendor) noexcept {
   switch (vendor) {
     case Vendor::abb: return "ABB";
     case Vendor::kuka: return "KUKA";
@@ -70,42 +95,8 @@ std::string_view vendor_label(Vendor vendor) {
   return "unknown";
 }
 
-// The vendor a format needs, if any.
-bool needs_vendor(std::string_view format, Vendor& vendor) {
-  if (format == "urscript")
-    vendor = Vendor::ur;
-  else if (format == "krl")
-    vendor = Vendor::kuka;
-  else if (format == "rapid")
-    vendor = Vendor::abb;
-  else
-    return false;
-  return true;
-}
-
-void check_gripper_output(std::string_view format, const kinematics::Robot& robot) {
-  const int n = robot.controller().gripper_output;
-  if (format == "urscript" && (n < 0 || n > 7))
-    throw ExportError("urscript export: gripper_output " + std::to_string(n) + " of " +
-                      robot.name() +
-                      " is not a standard digital output of a UR controller (0 to 7)");
-  if (format == "krl" && (n < 1 || n > 4096))
-    throw ExportError("krl export: gripper_output " + std::to_string(n) + " of " + robot.name() +
-                      " is not a KRC4 output $OUT[1] to $OUT[4096]");
-  if (format == "rapid" && n < 0)
-    throw ExportError("rapid export: gripper_output of " + robot.name() + " must be >= 0");
-}
-
-}  // namespace
-
-const std::vector<std::string_view>& export_formats() noexcept {
-  static const std::vector<std::string_view> formats = {"urscript", "krl", "rapid", "ros", "csv"};
-  return formats;
-}
-
-bool is_export_format(std::string_view format) noexcept {
-  const auto& formats = export_formats();
-  return std::find(formats.begin(), formats.end(), format) != formats.end();
+bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noexcept {
+  return !format.vendor || *format.vendor == robot.controller().vendor;
 }
 
 void check_program_name(std::string_view name) {
@@ -128,27 +119,38 @@ std::string program_name_from(std::string_view text) {
 }
 
 std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const Motion& motion,
-                                         std::string_view format, const std::string& program_name) {
-  if (!is_export_format(format)) {
+                                         std::string_view name, const std::string& program_name) {
+  const ExportFormat* format = find_export_format(name);
+  if (format == nullptr) {
     std::string list;
-    for (std::string_view f : export_formats()) list += (list.empty() ? "" : ", ") + std::string(f);
-    throw ExportError("unknown export format \"" + std::string(format) + "\"; supported: " + list);
+    for (const ExportFormat& f : export_formats()) list += (list.empty() ? "" : ", ") + std::string(f.name);
+    throw ExportError("unknown export format \"" + std::string(name) + "\"; supported: " + list);
   }
-  const std::string label(format);
+  const std::string label(name);
   check_program_name(program_name);
-  Vendor vendor{};
-  const bool vendor_format = needs_vendor(format, vendor);
-  if (vendor_format && robot.controller().vendor != vendor)
+  if (!robot_runs(robot, *format)) {
+    const Vendor vendor = *format->vendor;
     throw ExportError(label + " export needs a" + (vendor == Vendor::abb ? "n " : " ") +
                       std::string(vendor_label(vendor)) + " robot; " + robot.name() + " is " +
                       std::string(vendor_label(robot.controller().vendor)));
+  }
   check_motion(motion);
-  if (vendor_format) check_gripper_output(format, robot);
+  const bool vendor_format = format->vendor.has_value();
+  if (vendor_format) {
+    const int n = robot.controller().gripper_output;
+    if (n < format->first_output || n > format->last_output) {
+      const std::string range = format->last_output == std::numeric_limits<int>::max()
+                                    ? std::to_string(format->first_output) + " or more"
+                                    : std::to_string(format->first_output) + " to " + std::to_string(format->last_output);
+      throw ExportError(label + " export: gripper_output " + std::to_string(n) + " of " + robot.name() + " is not " +
+                        std::string(format->outputs) + " (" + range + ")");
+    }
+  }
 
   const ControllerConvention& conv = robot.controller();
   detail::Job job{robot, motion, program_name, {}};
   job.controller.reserve(motion.moves.size());
-  const bool in_degrees = format == "krl" || format == "rapid";
+  const bool in_degrees = format->unit == ExportFormat::AngleUnit::degree;
   const std::string unit = in_degrees ? " deg" : " rad";
   auto shown = [&](double rad) {
     return detail::fixed(in_degrees ? detail::degrees(rad) : rad, 6);
@@ -174,12 +176,7 @@ std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const M
     }
     job.controller.push_back(angle);
   }
-
-  if (format == "urscript") return detail::write_urscript(job);
-  if (format == "krl") return detail::write_krl(job);
-  if (format == "rapid") return detail::write_rapid(job);
-  if (format == "ros") return detail::write_ros(job);
-  return detail::write_csv(job);
+  return format->write(job);
 }
 
 }  // namespace pipegrasp::exporter

@@ -42,6 +42,8 @@
 // with the same positions hold_s later (the CSV's gripper column changes on it), so that a
 // trajectory follower stands still while the gripper acts.
 
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,10 +60,35 @@ struct ExportedFile {
   std::string contents;
 };
 
-/// The format names an order's `export: [...]` and `pipegrasp export --format` accept:
-/// "urscript", "krl", "rapid", "ros", "csv", in that order.
-const std::vector<std::string_view>& export_formats() noexcept;
+namespace detail {
+struct Job;
+}
+
+/// One program format: the only list of them. A new format is one row of export_formats()
+/// (program.cpp) and its writer; the order schema's `export` enum is these names plus `report`
+/// (a test holds the two together).
+struct ExportFormat {
+  using Vendor = kinematics::ControllerConvention::Vendor;
+  enum class AngleUnit { radian, degree };
+
+  std::string_view name;        ///< as orders' `export:` and `pipegrasp export --format` spell it
+  std::optional<Vendor> vendor; ///< the controller that runs it; none for the neutral formats
+  AngleUnit unit;               ///< how joint angles are written
+  /// The controller's digital outputs that may close the gripper (vendor formats), inclusive.
+  int first_output = 0, last_output = 0;
+  std::string_view outputs;     ///< what those outputs are called, for messages
+  std::vector<ExportedFile> (*write)(const detail::Job& job);
+};
+
+/// Every program format, in the order "urscript", "krl", "rapid", "ros", "csv".
+std::span<const ExportFormat> export_formats() noexcept;
+/// The format named `name`, or null.
+const ExportFormat* find_export_format(std::string_view name) noexcept;
 bool is_export_format(std::string_view format) noexcept;
+/// "ABB", "KUKA", "UR".
+std::string_view vendor_label(ExportFormat::Vendor vendor) noexcept;
+/// Whether `robot`'s controller can run programs of `format` (neutral formats: any robot).
+bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noexcept;
 
 /// The program for `motion` on `robot` in `format`. Throws ExportError, with a message naming
 /// the cause, when: the format is unknown (the message lists the supported ones); a vendor

@@ -9,11 +9,13 @@
 #include "export/program.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -276,6 +278,30 @@ TEST(ExportRefusal, UnknownFormat) {
   EXPECT_TRUE(is_export_format("krl"));
   EXPECT_FALSE(is_export_format("KRL"));
   EXPECT_EQ(export_formats().size(), 5u);
+}
+
+TEST(ExportFormats, TheOrderSchemaOffersExactlyTheTableAndTheReport) {
+  const YAML::Node schema = YAML::LoadFile(std::string(PIPEGRASP_SOURCE_DIR) + "/schemas/order.schema.yaml");
+  std::vector<std::string> offered;
+  for (const auto& name : schema["properties"]["export"]["items"]["enum"]) offered.push_back(name.as<std::string>());
+  std::vector<std::string> table;
+  for (const ExportFormat& format : export_formats()) table.emplace_back(format.name);
+  table.emplace_back("report");
+  EXPECT_EQ(offered, table);
+}
+
+TEST(ExportFormats, VendorFormatsRunOnTheirVendorsRobotsOnly) {
+  const std::map<std::string, std::string> runs = {{"abb_irb2400_10", "rapid ros csv"},
+                                                   {"kuka_kr6_r700_sixx", "krl ros csv"},
+                                                   {"ur10e", "urscript ros csv"}};
+  for (const auto& [name, formats] : runs) {
+    std::string found;
+    for (const ExportFormat& format : export_formats()) {
+      if (robot_runs(robot(name), format)) found += (found.empty() ? "" : " ") + std::string(format.name);
+    }
+    EXPECT_EQ(found, formats) << name;
+  }
+  EXPECT_EQ(find_export_format("gcode"), nullptr);
 }
 
 TEST(ExportRefusal, OutsideTheControllerLimits) {
