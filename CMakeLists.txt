@@ -36,6 +36,7 @@ add_subdirectory(schemas)
 add_subdirectory(stages)
 add_subdirectory(cache)
 add_subdirectory(pipeline)
+add_subdirectory(bench/paper)
 
 if(PIPEGRASP_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,5 @@
 #include "order_run.hpp"
 
-#include <bit>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -70,15 +69,12 @@ std::uint64_t preload_deformations(const evaluate::Problem& problem, cache::Memo
   const auto found = store.get_many(cache::RecordKind::deformation, context, indices);
   fea::DeformationMemo& memo = problem.deformation_memo();
   std::uint64_t loaded = 0;
-  std::size_t i = 0;
-  for (int section = 0; section < static_cast<int>(problem.pipe().sections().size()); ++section) {
-    for (int len_index = 0; len_index < grid.len_count(section); ++len_index, ++i) {
-      if (!found[i]) continue;
-      std::optional<fea::PositionDeformation> value = decode_deformation(*found[i], memo.waypoint_count());
-      if (!value) continue;  // another format or damaged: solved again
-      const frame::Grasp position = grid.grasp({section, len_index, 0, 0});
-      if (memo.insert(section, position.len_m, std::move(*value))) ++loaded;
-    }
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    if (!found[i]) continue;
+    std::optional<fea::PositionDeformation> value = decode_deformation(*found[i], memo.waypoint_count());
+    if (!value) continue;  // another format or damaged: solved again
+    const frame::Grasp position = grid.grasp(grid.position_at(i));
+    if (memo.insert(position.section, position.len_m, std::move(*value))) ++loaded;
   }
   return loaded;
 }
@@ -91,12 +87,9 @@ std::uint64_t store_deformations(const evaluate::Problem& problem, cache::MemoSt
   std::uint64_t stored = 0;
   for (const fea::MemoEntry& entry : problem.deformation_memo().snapshot()) {
     if (!entry.computed) continue;
-    const double len_index = std::round(entry.len_m * 1000.0 / grid.len_step_mm());
-    if (!(len_index >= 0 && len_index < grid.len_count(entry.section))) continue;
-    const frame::GridGrasp position{entry.section, static_cast<int>(len_index), 0, 0};
-    // Stored under a position's index only when that position's len is exactly this len.
-    if (std::bit_cast<std::uint64_t>(grid.grasp(position).len_m) != std::bit_cast<std::uint64_t>(entry.len_m)) continue;
-    store.put(cache::RecordKind::deformation, context, static_cast<std::int64_t>(grid.position_index(position)),
+    const std::optional<frame::GridGrasp> position = grid.position_of(entry.section, entry.len_m);
+    if (!position) continue;
+    store.put(cache::RecordKind::deformation, context, static_cast<std::int64_t>(grid.position_index(*position)),
               encode_deformation(entry.deformation));
     ++stored;
   }

@@ -1,6 +1,7 @@
 #include "frame/pipe_frame.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -285,6 +286,22 @@ GraspGrid::GraspGrid(const PipeFrame& frame, double len_step_mm, double phi_step
 std::uint64_t GraspGrid::position_index(const GridGrasp& g) const {
   return position_offsets_.at(static_cast<std::size_t>(g.section)) +
          static_cast<std::uint64_t>(g.len_index);
+}
+
+GridGrasp GraspGrid::position_at(std::uint64_t index) const {
+  if (index >= position_count_) throw std::out_of_range("grasp position index out of range");
+  const auto section = static_cast<std::size_t>(
+      std::upper_bound(position_offsets_.begin(), position_offsets_.end(), index) - position_offsets_.begin() - 1);
+  return GridGrasp{static_cast<int>(section), static_cast<int>(index - position_offsets_[section]), 0, 0};
+}
+
+std::optional<GridGrasp> GraspGrid::position_of(int section, double len_m) const {
+  if (section < 0 || static_cast<std::size_t>(section) >= len_counts_.size()) return std::nullopt;
+  const double len_index = std::round(len_m * 1000.0 / len_step_mm_);
+  if (!(len_index >= 0 && len_index < len_count(section))) return std::nullopt;
+  const GridGrasp position{section, static_cast<int>(len_index), 0, 0};
+  if (std::bit_cast<std::uint64_t>(grasp(position).len_m) != std::bit_cast<std::uint64_t>(len_m)) return std::nullopt;
+  return position;
 }
 
 std::uint64_t GraspGrid::index_of(const GridGrasp& g) const {

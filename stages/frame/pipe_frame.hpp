@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -167,6 +168,12 @@ class GraspGrid {
   /// position_index(g) = index_of(g) / (2 · phi_count()), and 0 ≤ it < position_count().
   std::uint64_t position_count() const noexcept { return position_count_; }
   std::uint64_t position_index(const GridGrasp& g) const;
+  /// The grasp position of index `index` < position_count(), as a grid grasp with φ and θ
+  /// indices 0. Throws std::out_of_range otherwise.
+  GridGrasp position_at(std::uint64_t index) const;
+  /// The grid position on `section` whose len is exactly `len_m` (the same bits grasp() gives
+  /// it), as position_at() returns positions; nothing when no grid position has that len.
+  std::optional<GridGrasp> position_of(int section, double len_m) const;
   double len_mm(const GridGrasp& g) const { return g.len_index * len_step_mm_; }
   double phi_deg(const GridGrasp& g) const { return -180.0 + g.phi_index * phi_step_deg_; }
   Grasp grasp(const GridGrasp& g) const;

@@ -265,3 +265,25 @@ TEST(Evaluator, LowerBoundIsInfiniteWhenAWaypointIsUnreachable) {
 
 }  // namespace
 }  // namespace pipegrasp::evaluate
+
+namespace pipegrasp::evaluate {
+namespace {
+
+// An order that sets none of them gets the schema's defaults, which are also the settings
+// structs' own and the collision library's: code that builds settings itself gets what an
+// order file gets.
+TEST(ProblemSettings, SchemaDefaultsAreTheSettingsDefaults) {
+  const test::Scenario scenario("", test::kTwoWaypoints);
+  const ProblemSettings& s = scenario.problem().settings();
+  const parse::CollisionSettings collision;
+  EXPECT_EQ(s.collision.safety_distance_m, collision.safety_distance_m);
+  EXPECT_EQ(s.collision.max_joint_step_rad, collision.max_joint_step_rad);
+  EXPECT_EQ(collision::CollisionSettings{}.safety_distance_m, collision.safety_distance_m);
+  EXPECT_EQ(collision::CollisionSettings{}.max_joint_step_rad, collision.max_joint_step_rad);
+  EXPECT_EQ(s.fea.max_element_m, parse::FeaSettings{}.max_element_m);
+  EXPECT_EQ(s.approach.distance_m, parse::ApproachSettings{}.distance_m);
+  EXPECT_EQ(s.approach.checked, parse::ApproachSettings{}.checked);
+}
+
+}  // namespace
+}  // namespace pipegrasp::evaluate

@@ -214,5 +214,23 @@ TEST(GraspGrid, NumbersPositionsLikeTheGridWithoutPhiAndTheta) {
   EXPECT_THROW((void)grid.position_index({6, 0, 0, 0}), std::out_of_range);
 }
 
+TEST(GraspGrid, PositionsFromIndexAndFromLen) {
+  const PipeFrame frame = PipeFrame::build(pipe1());
+  const GraspGrid grid(frame, 0.7, 5.0);
+  for (std::uint64_t p = 0; p < grid.position_count(); ++p) {
+    const GridGrasp position = grid.position_at(p);
+    EXPECT_EQ(grid.position_index(position), p);
+    EXPECT_EQ(position.phi_index, 0);
+    EXPECT_EQ(position.theta_index, 0);
+    const Grasp grasp = grid.grasp(position);
+    EXPECT_EQ(grid.position_of(grasp.section, grasp.len_m), position) << p;
+    // A len off the grid by one bit, or past the section's end, is no position.
+    EXPECT_FALSE(grid.position_of(grasp.section, std::nextafter(grasp.len_m, 1.0))) << p;
+  }
+  EXPECT_THROW((void)grid.position_at(grid.position_count()), std::out_of_range);
+  EXPECT_FALSE(grid.position_of(0, 0.5));
+  EXPECT_FALSE(grid.position_of(6, 0.0));
+}
+
 }  // namespace
 }  // namespace pipegrasp::frame

@@ -1,6 +1,6 @@
-// `pipegrasp bench paper`: the paper's benchmark protocol (bench_paper.hpp).
+// `pipegrasp bench paper`: the paper's benchmark protocol (protocol.hpp).
 
-#include "bench_paper.hpp"
+#include "paper_bench.hpp"
 #include "commands.hpp"
 
 namespace pipegrasp::cli {

@@ -15,8 +15,8 @@
 #include <thread>
 #include <tuple>
 
-#include "bench_paper.hpp"
-#include "bench_paper_svg.hpp"
+#include "report.hpp"
+#include "svg.hpp"
 #include "evaluate/evaluation_record.hpp"
 
 namespace pipegrasp::cli::bench {

@@ -1,4 +1,4 @@
-#include "bench_paper_svg.hpp"
+#include "svg.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,7 @@
 #pragma once
 // `pipegrasp bench paper`: the paper's experiments (§6.1–§6.2) on its three pipes, and the
-// same protocol for four pagmo2 peer algorithms.
+// same protocol for four pagmo2 peer algorithms — what is measured, and the records. Running
+// it is paper_bench.hpp, writing its tables and figures report.hpp.
 //
 // Protocol (§6.1). Every configuration runs `runs` times on every pipe, with seeds 1 … runs:
 //  - BA with each of the nine hyperparameter sets of Table 5 and each local search strategy
@@ -13,7 +14,7 @@
 // stops as soon as its best grasp reaches the certified optimum of the pipe within ±0.1%
 // (optimise::reaches_target against jobs/benchmark/known_optima.yaml) — that is a success.
 // The paper does not give BA's stagnation limit, initial neighbourhood or shrink factor; the
-// order schema's defaults (10, 0.1, 0.8) are used.
+// order schema's defaults are used (parse::BeesSettings says how they were chosen).
 //
 // Multi-IK against single-IK (§6.2.4): BA set No. 7 with Str3 for 30 iterations without the
 // target stop, per pipe, evaluating every grasp with all IK solutions (Function 1) and with one
@@ -25,7 +26,9 @@
 // Runs are spread over `jobs` worker threads. Records do not depend on `jobs` or on timing,
 // except for their time fields.
 
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -53,6 +56,10 @@ struct PaperBenchOptions {
   std::string command_line;             ///< as typed, for machine.md
 };
 
+/// The algorithms of the protocol, as --algorithms names them.
+inline constexpr std::array<std::string_view, 7> kPaperAlgorithms = {"bees",      "ga",        "pso",     "pagmo-pso",
+                                                                     "pagmo-sga", "pagmo-abc", "pagmo-de"};
+
 /// One optimiser configuration of the protocol.
 struct Configuration {
   std::string algorithm;                       ///< bees | ga | pso | pagmo-pso | pagmo-sga | pagmo-abc | pagmo-de
@@ -72,6 +79,9 @@ std::vector<Configuration> paper_configurations();
 
 /// BA set No. 7 with Str3 for 30 iterations, no target (§6.2.4).
 parse::OptimiserSettings single_ik_settings();
+
+/// `value` as an ostream writes it by default (6 significant digits), for parameter texts.
+std::string format_number(double value);
 
 /// The generated-grasp budget of every configuration (Table 5: ns × iteration).
 inline constexpr int kGraspBudget = 1530;
@@ -126,19 +136,5 @@ struct BenchResults {
   double total_seconds = 0;
   std::string started_utc;  ///< ISO 8601
 };
-
-/// Validates the options (InputError for bad input: unknown pipe, --runs < 1, --jobs < 1,
-/// unknown set, algorithm or strategy, an output directory that cannot be written), loads
-/// the pipes, runs the experiments and writes OUT/tables.md, runs.csv, single_ik.csv,
-/// machine.md and the SVG plots. Nothing is written when the options are bad.
-void run_paper_bench(const PaperBenchOptions& options);
-
-// The outputs, from the results (bench_paper_report.cpp).
-std::string runs_csv(const BenchResults& results);
-std::string single_ik_csv(const BenchResults& results);
-std::string tables_markdown(const BenchResults& results);
-std::string machine_markdown(const BenchResults& results);
-/// File name → SVG text: Fig. 13 per pipe and success rate against evaluations.
-std::vector<std::pair<std::string, std::string>> plots(const BenchResults& results);
 
 }  // namespace pipegrasp::cli::bench
