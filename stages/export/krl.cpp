@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "export/writers.hpp"
+#include "export/detail/writers.hpp"
 
 namespace pipegrasp::exporter::detail {
 

@@ -48,17 +48,11 @@
 #include <string_view>
 #include <vector>
 
+#include "export/exported_file.hpp"
 #include "export/motion.hpp"
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::exporter {
-
-/// One file of an exported program. `name` is a bare file name (no directory); the caller
-/// writes `contents` (UTF-8 text, '\n' line ends, ending in '\n') atomically where it wants.
-struct ExportedFile {
-  std::string name;
-  std::string contents;
-};
 
 namespace detail {
 struct Job;

@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "export/writers.hpp"
+#include "export/detail/writers.hpp"
 
 namespace pipegrasp::exporter::detail {
 

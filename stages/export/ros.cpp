@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "export/writers.hpp"
+#include "export/detail/writers.hpp"
 
 namespace pipegrasp::exporter::detail {
 

@@ -7,7 +7,7 @@
 
 #include "optimise/neighbourhood.hpp"
 #include "optimise/optimiser.hpp"
-#include "optimise/run.hpp"
+#include "optimise/detail/run.hpp"
 
 namespace pipegrasp::optimise {
 namespace {

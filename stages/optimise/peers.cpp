@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "optimise/run.hpp"
+#include "optimise/detail/run.hpp"
 
 namespace pipegrasp::optimise {
 namespace {

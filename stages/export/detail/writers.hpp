@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "export/exported_file.hpp"
 #include "export/motion.hpp"
-#include "export/program.hpp"
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::exporter::detail {
