@@ -56,8 +56,9 @@ void add_run_command(CLI::App& app) {
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto doc = result_json(context, best, report, run);
     const std::filesystem::path file = std::filesystem::path(options->out) / context.order.id / "result.json";
-    write_file_atomically(file, doc.dump(2) + "\n");
+    // The programs first: result.json marks the order done, as in `batch`.
     write_order_outputs(context, best, report, doc, file.parent_path());
+    write_file_atomically(file, doc.dump(2) + "\n");
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "
               << doc["grasp"]["label"].get<std::string>() << " cost "
               << (report.score.feasible() ? std::to_string(report.score.total) : "-") << " constraint "

@@ -4,9 +4,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "frame/pipe_frame.hpp"
-#include "collision/collision_model.hpp"
-#include "parse/order.hpp"
+#include "order_context.hpp"
 
 namespace pipegrasp::cli {
 
@@ -23,19 +21,14 @@ void add_validate_command(CLI::App& app) {
   cmd->callback([options] {
     // Every order is read before anything is printed as valid, so one bad file among many
     // still fails the command; the first bad file's message is the one reported.
+    // `run` and `batch` load an order the same way, so what validates here also runs there.
     for (const auto& file : options->orders) {
-      const parse::Order order = parse::load_order(file, options->root);
-      const collision::Cell cell = collision::Cell::load(order.cell_file, order.allowed_root);
-      kinematics::RobotLoadOptions robot_options;
-      robot_options.allowed_root = order.allowed_root;
-      robot_options.world_T_mount = cell.robot_mount();
-      const kinematics::Robot robot = kinematics::Robot::load(order.robot_file, robot_options);
-      const collision::CollisionModel collision_model(robot, cell, order.pipe, {});
-      const frame::GraspGrid grid(order.pipe, order.grid.len_step_mm, order.grid.phi_step_deg);
+      const OrderContext context = load_order_context(file, options->root);
+      const parse::Order& order = context.order;
       std::cout << file << ": ok: order " << order.id << ", " << order.pipe.sections().size()
                 << " sections, " << order.pipe.total_mass_kg() * 1000.0 << " g, "
-                << order.trajectory.size() << " waypoints, " << grid.size() << " grasps; robot "
-                << robot.name() << ", cell " << cell.id() << "\n";
+                << order.trajectory.size() << " waypoints, " << context.problem->grid().size() << " grasps; robot "
+                << context.robot->name() << ", cell " << context.cell->id() << "\n";
     }
   });
 }

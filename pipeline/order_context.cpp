@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "export/program.hpp"
+
 namespace pipegrasp::cli {
 
 OrderContext load_order_context(const std::filesystem::path& file, const std::filesystem::path& root) {
@@ -16,7 +18,38 @@ OrderContext load_order_context(const std::filesystem::path& file, const std::fi
   options.allowed_root = context.order.allowed_root;
   options.world_T_mount = context.cell->robot_mount();
   context.robot = std::make_unique<kinematics::Robot>(kinematics::Robot::load(context.order.robot_file, options));
+  for (std::size_t i = 0; i < context.order.export_formats.size(); ++i) {
+    const exporter::ExportFormat* format = exporter::find_export_format(context.order.export_formats[i]);
+    if (format == nullptr) continue;  // the report
+    try {
+      exporter::check_robot_runs(*context.robot, *format);
+    } catch (const exporter::ExportError& e) {
+      const frame::Origin& origin = context.order.export_origins[i];
+      throw InputError(origin.where, origin.path, e.what());
+    }
+  }
+  if (const auto& range = context.robot->gripper_pipe_range()) {
+    std::ostringstream sections;
+    bool any = false;
+    for (const frame::Section& s : context.order.pipe.sections()) {
+      any = any || range->holds(s.outer_diameter_m);
+      sections << (sections.tellp() > 0 ? ", " : "") << s.id << " " << s.outer_diameter_m * 1000.0 << " mm";
+    }
+    if (!any) {
+      std::ostringstream message;
+      message << "no section fits the gripper of " << context.robot->name() << ", which closes on "
+              << range->min_od_m * 1000.0 << " to " << range->max_od_m * 1000.0 << " mm OD (" << sections.str() << ")";
+      throw InputError(context.order.sections_origin.where, context.order.sections_origin.path, message.str());
+    }
+  }
   context.problem = std::make_unique<evaluate::Problem>(context.order, *context.robot, *context.cell);
+  collision::CollisionWorkspace collision(context.problem->collision_model());
+  if (const auto contact = collision.fixed_body_contact()) {
+    throw InputError(context.cell->robot_mount_location(), "robot_mount",
+                     "the base of robot " + context.robot->name() + " collides with the cell in every configuration: " +
+                         context.problem->collision_model().describe(*contact) +
+                         "; move the mount, or allow the pair in allowed_collisions");
+  }
   return context;
 }
 

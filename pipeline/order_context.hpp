@@ -20,7 +20,12 @@ struct OrderContext {
   std::unique_ptr<evaluate::Problem> problem;
 };
 
-/// Loads an order and what it references (InputError on bad input).
+/// Loads an order and what it references, and checks that they fit together before any work:
+/// every program format in `export:` is one the robot's controller runs (the vendor's, with a
+/// gripper output the controller has); the gripper closes on at least one section of the pipe;
+/// and no part of the robot that no joint moves (its base) is within the safety distance of a
+/// cell obstacle, which would fail every configuration. InputError, at the offending field, on
+/// bad input.
 OrderContext load_order_context(const std::filesystem::path& file, const std::filesystem::path& root);
 
 /// Parses "S4:79:-155:180" (section id, len mm, φ deg, θ deg) into a grid grasp of `grid`.

@@ -74,6 +74,7 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     d.waypoints.push_back(std::move(w));
   }
   d.cut_segments = report.cut_segments;
+  d.grasp_failure = report.grasp_failure;
   d.approach_checked = problem.settings().approach.checked;
   d.approach_distance_mm = problem.settings().approach.distance_m * 1000.0;
   d.approach_status = !report.approach_planned ? "not_planned" : report.approach.ok() ? "ok" : "failed";

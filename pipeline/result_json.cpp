@@ -46,6 +46,7 @@ nlohmann::ordered_json result_json(const OrderContext& context, const frame::Gri
   cost["weights"] = std::move(weights);
   doc["cost"] = std::move(cost);
   doc["constraint_cost"] = score.constraint_cost;
+  if (!report.grasp_failure.empty()) doc["grasp_failure"] = report.grasp_failure;
   nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
   for (const auto& wp : report.waypoints) {
     nlohmann::ordered_json item;

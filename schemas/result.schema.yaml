@@ -55,6 +55,9 @@ properties:
   grasp: {$ref: "#/$defs/grasp"}
   cost: {$ref: "#/$defs/cost"}
   constraint_cost: {type: integer, minimum: 0}
+  grasp_failure:
+    description: "why the grasp cannot be held at all (the gripper does not close on its section); absent when it can"
+    type: string
   waypoints:
     type: array
     items:

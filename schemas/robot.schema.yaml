@@ -40,6 +40,16 @@ properties:
     required: [collision]
     properties:
       description: {type: string, maxLength: 4096}
+      pipe_od_mm:
+        description: >-
+          the outer diameters the fingers can close on, from fully closed to the jaws' stroke; a
+          grasp on a section outside it is infeasible. Without it every section is taken to fit.
+        type: object
+        additionalProperties: false
+        required: [min, max]
+        properties:
+          min: {type: number, minimum: 0, maximum: 10000}
+          max: {$ref: "common.schema.yaml#/$defs/positive_length_mm"}
       collision:
         description: "the gripper's collision shapes, poses in the tip link (flange) frame"
         type: array

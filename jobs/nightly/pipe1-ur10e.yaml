@@ -42,4 +42,4 @@ objective:
 optimiser: {algorithm: bees, strategy: str3, seed: 1}
 collision: {safety_distance_mm: 10, max_joint_step_deg: 1}
 fea: {max_element_mm: 25}
-export: [rapid, csv, report]
+export: [urscript, ros, csv, report]

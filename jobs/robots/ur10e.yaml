@@ -15,6 +15,7 @@ gripper:
   description: >-
     Two-finger parallel gripper (Schunk PGN-plus 100 class) on a 20 mm adapter plate, with
     fingers closed on a pipe of up to 20 mm OD.
+  pipe_od_mm: {min: 6, max: 20}
   collision:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
     - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}

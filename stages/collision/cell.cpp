@@ -62,6 +62,7 @@ Cell Cell::load(const std::filesystem::path& file, const std::filesystem::path& 
   cell.id_ = root["id"].as_string();
   cell.file_ = file;
   cell.robot_mount_ = read_pose(root["robot_mount"]);
+  cell.robot_mount_location_ = root["robot_mount"].location();
   const Field obstacles = root["obstacles"];
   std::set<std::string> names;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {

@@ -12,6 +12,8 @@
 
 #include <Eigen/Geometry>
 
+#include "core/input_error.hpp"
+
 namespace fcl {
 template <typename S>
 class CollisionGeometry;
@@ -48,6 +50,8 @@ class Cell {
   const std::vector<int>& fixture() const noexcept { return fixture_; }
   /// World pose of the robot's mounting plate.
   const Eigen::Isometry3d& robot_mount() const noexcept { return robot_mount_; }
+  /// Where the cell file gives robot_mount, for messages about where the robot stands.
+  const SourceLocation& robot_mount_location() const noexcept { return robot_mount_location_; }
   /// Pairs of names (obstacles, robot links, gripper parts, "pipe") never checked.
   const std::vector<std::pair<std::string, std::string>>& allowed_pairs() const noexcept {
     return allowed_pairs_;
@@ -60,6 +64,7 @@ class Cell {
   std::vector<Obstacle> obstacles_;
   std::vector<int> fixture_;
   Eigen::Isometry3d robot_mount_ = Eigen::Isometry3d::Identity();
+  SourceLocation robot_mount_location_;
   std::vector<std::pair<std::string, std::string>> allowed_pairs_;
 };
 

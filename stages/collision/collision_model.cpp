@@ -643,11 +643,12 @@ struct CollisionWorkspace::State {
     return state->obstacle_pair_fails(body, obstacle);  // true stops the traversal
   }
 
-  bool check(Phase check_phase, Contact* contact) {
+  bool check(Phase check_phase, Contact* contact, bool fixed_bodies_only = false) {
     phase = check_phase;
     collided = false;
     for (std::size_t b = 0; b < model->bodies.size() && !collided; ++b) {
       if (!body_active(b)) continue;
+      if (fixed_bodies_only && model->bodies[b].joint >= 0) continue;
       current_body = static_cast<int>(b);
       if (model->use_tree) {
         sync(b);
@@ -661,7 +662,7 @@ struct CollisionWorkspace::State {
         if (obstacle_pair_fails(static_cast<int>(b), static_cast<int>(o))) break;
       }
     }
-    if (!collided) {
+    if (!collided && !fixed_bodies_only) {
       for (std::size_t p = 0; p < model->body_pairs.size(); ++p) {
         if (rigid_clear[p]) continue;
         const auto [a, b] = model->body_pairs[p];
@@ -704,6 +705,15 @@ void CollisionWorkspace::detach_pipe() {
   std::fill(state_->rigid_clear.begin(), state_->rigid_clear.end(), 0);
   state_->pipe_attached = false;
   state_->grasped_section = -1;
+}
+
+std::optional<Contact> CollisionWorkspace::fixed_body_contact() {
+  State& s = *state_;
+  detach_pipe();
+  s.place(s.model->robot.zero_configuration());
+  Contact contact;
+  if (s.check(Phase::carrying, &contact, true)) return std::nullopt;
+  return contact;
 }
 
 bool CollisionWorkspace::configuration_free(const kinematics::Joints& q, Phase phase,

@@ -36,6 +36,7 @@
 // waypoints by the caller).
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,11 @@ class CollisionWorkspace {
   /// evaluated.
   bool segment_free(const kinematics::Joints& q0, const kinematics::Joints& q1, Phase phase,
                     Contact* contact = nullptr, int* states_checked = nullptr, SweepHint* hint = nullptr);
+
+  /// The first pair of a body that no joint moves (the robot's base and what is fixed to it)
+  /// and an obstacle closer than the safety distance, in configuration_free's order: such a
+  /// pair fails every configuration. Nothing when there is none.
+  std::optional<Contact> fixed_body_contact();
 
  private:
   struct State;

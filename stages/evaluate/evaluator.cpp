@@ -38,6 +38,10 @@ Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const
   std::vector<Eigen::Matrix3d> orientations;
   for (const auto& pose : settings_.trajectory) orientations.push_back(pose.linear());
   deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));
+  for (const frame::Section& section : settings_.pipe.sections()) {
+    const auto& range = robot_.gripper_pipe_range();
+    section_fits_.push_back(!range || range->holds(section.outer_diameter_m) ? 1 : 0);
+  }
   home_ = robot_.zero_configuration();
   for (std::size_t j = 0; j < home_.size(); ++j) {
     const auto& limit = robot_.joints()[j].limit;
@@ -381,6 +385,7 @@ struct PathCosts {
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
+  if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
   fill_poses(s, g, nullptr);
   if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
@@ -405,6 +410,17 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   }
   s.reset_detail();
   fill_poses(s, g, report);
+  if (!problem.gripper_fits(g.section)) {
+    if (report) {
+      const auto& range = *problem.robot().gripper_pipe_range();
+      std::ostringstream text;
+      text << "section " << problem.pipe().section(g.section).id << " is "
+           << problem.pipe().section(g.section).outer_diameter_m * 1000.0 << " mm OD; the gripper closes on "
+           << range.min_od_m * 1000.0 << " to " << range.max_od_m * 1000.0 << " mm";
+      report->grasp_failure = text.str();
+    }
+    return infeasible(2 * static_cast<int>(n), report);
+  }
   if (options.single_ik) return evaluate_single_ik(s, g, report);
 
   // Reachability of every waypoint first: IK is cheap next to collision checks, and an

@@ -4,7 +4,9 @@
 //
 // For grasp g and waypoint i = 0 … n the TCP must reach T_e,i = A_p,i · B_e^P(g).
 // Constraints (Cost(C), paper eq. 14–15, summed over every waypoint so that infeasible grasps
-// stay comparable): 2 for a waypoint with no IK solution inside the joint limits, 1 for one
+// stay comparable): a grasp on a section the gripper cannot close on (its outer diameter outside
+// the robot file's gripper.pipe_od_mm) costs 2 per waypoint, as if no waypoint were reachable,
+// and nothing else is checked; otherwise 2 for a waypoint with no IK solution inside the joint limits, 1 for one
 // whose every solution collides (or misses the safety distance), 0 otherwise; plus 1 for each
 // segment between consecutive waypoints that every remaining path has to cross in collision
 // (see below). Objectives only for Cost(C) = 0:
@@ -103,6 +105,9 @@ struct WaypointReport {
 /// Everything about one evaluation, for `evaluate`, result.json and the report.
 struct GraspReport {
   GraspScore score;
+  /// Why the grasp cannot be held at all, e.g. "section S5 is 22 mm OD; the gripper closes on
+  /// 6 to 20 mm"; empty when it can.
+  std::string grasp_failure;
   std::vector<WaypointReport> waypoints;
   std::vector<std::string> cut_segments;  ///< "segment 3→4: link_4 vs cabinet_north (…)"
   int edges_checked = 0;
@@ -133,6 +138,8 @@ class Problem {
   std::size_t waypoint_count() const noexcept { return settings_.trajectory.size(); }
   /// The robot's zero configuration clamped into its limits: the single-IK mode's first seed.
   const kinematics::Joints& home() const noexcept { return home_; }
+  /// Whether the gripper closes on section `section`'s outer diameter (Robot::gripper_pipe_range).
+  bool gripper_fits(int section) const noexcept { return section_fits_[static_cast<std::size_t>(section)] != 0; }
 
  private:
   ProblemSettings settings_;
@@ -142,6 +149,7 @@ class Problem {
   fea::FeaModel fea_;
   std::unique_ptr<fea::DeformationMemo> deformation_;
   kinematics::Joints home_;
+  std::vector<std::uint8_t> section_fits_;
 };
 
 struct EvaluationOptions {

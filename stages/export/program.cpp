@@ -79,6 +79,25 @@ bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noex
   return !format.vendor || *format.vendor == robot.controller().vendor;
 }
 
+void check_robot_runs(const kinematics::Robot& robot, const ExportFormat& format) {
+  const std::string label(format.name);
+  if (!robot_runs(robot, format)) {
+    const Vendor vendor = *format.vendor;
+    throw ExportError(label + " export needs a" + (vendor == Vendor::abb ? "n " : " ") +
+                      std::string(vendor_label(vendor)) + " robot; " + robot.name() + " is " +
+                      std::string(vendor_label(robot.controller().vendor)));
+  }
+  if (!format.vendor) return;
+  const int n = robot.controller().gripper_output;
+  if (n < format.first_output || n > format.last_output) {
+    const std::string range = format.last_output == std::numeric_limits<int>::max()
+                                  ? std::to_string(format.first_output) + " or more"
+                                  : std::to_string(format.first_output) + " to " + std::to_string(format.last_output);
+    throw ExportError(label + " export: gripper_output " + std::to_string(n) + " of " + robot.name() + " is not " +
+                      std::string(format.outputs) + " (" + range + ")");
+  }
+}
+
 void check_program_name(std::string_view name) {
   const std::string quoted = "program name \"" + std::string(name) + "\"";
   if (name.empty()) throw ExportError("the program name is empty");
@@ -108,24 +127,9 @@ std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const M
   }
   const std::string label(name);
   check_program_name(program_name);
-  if (!robot_runs(robot, *format)) {
-    const Vendor vendor = *format->vendor;
-    throw ExportError(label + " export needs a" + (vendor == Vendor::abb ? "n " : " ") +
-                      std::string(vendor_label(vendor)) + " robot; " + robot.name() + " is " +
-                      std::string(vendor_label(robot.controller().vendor)));
-  }
+  check_robot_runs(robot, *format);
   check_motion(motion);
   const bool vendor_format = format->vendor.has_value();
-  if (vendor_format) {
-    const int n = robot.controller().gripper_output;
-    if (n < format->first_output || n > format->last_output) {
-      const std::string range = format->last_output == std::numeric_limits<int>::max()
-                                    ? std::to_string(format->first_output) + " or more"
-                                    : std::to_string(format->first_output) + " to " + std::to_string(format->last_output);
-      throw ExportError(label + " export: gripper_output " + std::to_string(n) + " of " + robot.name() + " is not " +
-                        std::string(format->outputs) + " (" + range + ")");
-    }
-  }
 
   const ControllerConvention& conv = robot.controller();
   detail::Job job{robot, motion, program_name, {}};

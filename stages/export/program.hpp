@@ -83,6 +83,10 @@ bool is_export_format(std::string_view format) noexcept;
 std::string_view vendor_label(ExportFormat::Vendor vendor) noexcept;
 /// Whether `robot`'s controller can run programs of `format` (neutral formats: any robot).
 bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noexcept;
+/// Throws ExportError unless `robot` can run programs of `format`: its controller is the
+/// format's vendor's and its gripper output is one the controller has. What export_program()
+/// checks of the robot before it writes anything, for callers that check an order up front.
+void check_robot_runs(const kinematics::Robot& robot, const ExportFormat& format);
 
 /// The program for `motion` on `robot` in `format`. Throws ExportError, with a message naming
 /// the cause, when: the format is unknown (the message lists the supported ones); a vendor

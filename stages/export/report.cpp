@@ -197,6 +197,7 @@ std::string render_report_html(const ReportData& d) {
 
   if (!feasible) {
     h << "<h2>Why the order is infeasible</h2>\n<ul id=\"failures\">\n";
+    if (!d.grasp_failure.empty()) h << "<li>" << html_escape(d.grasp_failure) << "</li>\n";
     for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
       const auto& w = d.waypoints[i];
       if (w.status == "unreachable") {

@@ -85,6 +85,7 @@ struct ReportData {
   std::uint64_t evaluations = 0;
   std::vector<ReportWaypoint> waypoints;
   std::vector<std::string> cut_segments;
+  std::string grasp_failure;     ///< why the grasp cannot be held at all; empty when it can
   std::string approach_status;   ///< "ok" | "failed" | "not_planned"
   std::string approach_failure;
   double approach_distance_mm = 0;

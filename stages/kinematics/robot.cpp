@@ -433,6 +433,12 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
     }
     robot.gripper_.push_back(std::move(prim));
   }
+  if (root["gripper"].has("pipe_od_mm")) {
+    const Field range = root["gripper"]["pipe_od_mm"];
+    const PipeRange r{range["min"].as_double() / 1000.0, range["max"].as_double() / 1000.0};
+    if (!(r.max_od_m >= r.min_od_m)) range["max"].fail("expected max >= min");
+    robot.gripper_range_ = r;
+  }
   robot.model_ = read_model(root["ik"]);
   robot.controller_ = read_controller(root["controller"]);
   robot.rebuild_fast_path();

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -68,6 +69,12 @@ class Robot {
   const std::vector<LinkInfo>& links() const noexcept { return links_; }
   /// The gripper's collision shapes, poses in the flange (tip link) frame.
   const std::vector<CollisionPrimitive>& gripper_collision() const noexcept { return gripper_; }
+  /// The outer diameters (m) the fingers can close on, when the robot file gives them.
+  struct PipeRange {
+    double min_od_m = 0, max_od_m = 0;
+    bool holds(double od_m) const noexcept { return od_m >= min_od_m && od_m <= max_od_m; }
+  };
+  const std::optional<PipeRange>& gripper_pipe_range() const noexcept { return gripper_range_; }
 
   const Eigen::Isometry3d& world_T_mount() const noexcept { return world_T_mount_; }
   const Eigen::Isometry3d& mounting() const noexcept { return mounting_; }  ///< mount_T_base
@@ -125,6 +132,7 @@ class Robot {
   std::vector<LinkInfo> links_;
   std::vector<Step> steps_;  ///< steps_[k] leads from links_[k] to links_[k + 1]
   std::vector<CollisionPrimitive> gripper_;
+  std::optional<PipeRange> gripper_range_;
   Eigen::Isometry3d world_T_mount_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d mounting_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_base_ = Eigen::Isometry3d::Identity();

@@ -119,7 +119,10 @@ Order read_order(const Document& doc, const std::filesystem::path& allowed_root)
               .fea = {root["fea"]["max_element_mm"].as_double() / 1000.0},
               .approach = {root["approach"]["distance_mm"].as_double() / 1000.0,
                            root["approach"]["checked"].as_bool()},
-              .export_formats = {}};
+              .export_formats = {},
+              .export_origins = {},
+              .sections_origin = {}};
+  order.sections_origin = {root["pipe"]["sections"].location(), root["pipe"]["sections"].path()};
   const Field trajectory = root["trajectory"];
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     order.trajectory.push_back(read_pose(trajectory[i]));
@@ -131,6 +134,7 @@ Order read_order(const Document& doc, const std::filesystem::path& allowed_root)
       if (seen == format) formats[i].fail("export format '" + format + "' is listed twice");
     }
     order.export_formats.push_back(format);
+    order.export_origins.push_back({formats[i].location(), formats[i].path()});
   }
   return order;
 }

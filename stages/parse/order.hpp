@@ -117,6 +117,8 @@ struct Order {
   FeaSettings fea;
   ApproachSettings approach;
   std::vector<std::string> export_formats;  ///< program formats and "report", each once, in the file's order
+  std::vector<frame::Origin> export_origins;  ///< where each of export_formats is written
+  frame::Origin sections_origin;              ///< where pipe.sections is written
 };
 
 /// Reads and validates an order file. References to the robot and cell files are resolved

@@ -9,13 +9,13 @@ if(TARGET pipegrasp)
     SOURCES cache_key_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/order_context.cpp
     LIBS pipegrasp_cache pipegrasp_parse pipegrasp_kinematics pipegrasp_collision
-         pipegrasp_fea pipegrasp_evaluate)
+         pipegrasp_fea pipegrasp_evaluate pipegrasp_export)
   target_include_directories(cache_key_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
   # run_order with a store: which records of each kind a run reads and writes.
   pipegrasp_add_test(order_run_cache_tests
     SOURCES order_run_cache_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/order_run.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp ${PROJECT_SOURCE_DIR}/pipeline/order_context.cpp
     LIBS pipegrasp_cache pipegrasp_parse pipegrasp_kinematics pipegrasp_collision
-         pipegrasp_fea pipegrasp_evaluate pipegrasp_optimise nlohmann_json::nlohmann_json)
+         pipegrasp_fea pipegrasp_evaluate pipegrasp_optimise pipegrasp_export nlohmann_json::nlohmann_json)
   target_include_directories(order_run_cache_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
 endif()

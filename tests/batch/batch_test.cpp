@@ -147,6 +147,7 @@ TEST_F(Batch, AnOrderOnAnotherRobotReusesTheDeformationsOnly) {
   order("a", "p");
   order("a", "k", 1, [](std::string& t) {
     replace_once(t, "robot: ../robots/abb_irb2400_10.yaml", "robot: ../robots/kuka_kr6_r700_sixx.yaml");
+    replace_once(t, "export: [rapid, csv, report]", "export: [krl, csv, report]");
   });
   ASSERT_EQ(pipegrasp("run jobs/a/p.yaml --cache c.sqlite --out o"), 0) << stderr_of();
   ASSERT_EQ(pipegrasp("run jobs/a/k.yaml --cache c.sqlite --out o"), 0) << stderr_of();

@@ -169,6 +169,7 @@ TEST_F(OrderRunCache, AnotherRobotReusesTheDeformationsButNoGraspEvaluation) {
   const cli::OrderRunOutcome abb = run(order("p"), &store_);
   const cli::OrderRunOutcome kuka = run(order("k", [](std::string& t) {
     replace_once(t, "robot: ../robots/abb_irb2400_10.yaml", "robot: ../robots/kuka_kr6_r700_sixx.yaml");
+    replace_once(t, "export: [rapid, csv, report]", "export: [krl, csv, report]");
   }), &store_);
   EXPECT_NE(kuka.context_key, abb.context_key);
   EXPECT_EQ(kuka.deformation_context_key, abb.deformation_context_key);
@@ -178,6 +179,7 @@ TEST_F(OrderRunCache, AnotherRobotReusesTheDeformationsButNoGraspEvaluation) {
   // Bit-identical to the same order without the cache.
   expect_same_result(kuka, run(order("k2", [](std::string& t) {
     replace_once(t, "robot: ../robots/abb_irb2400_10.yaml", "robot: ../robots/kuka_kr6_r700_sixx.yaml");
+    replace_once(t, "export: [rapid, csv, report]", "export: [krl, csv, report]");
   }), nullptr));
 }
 

@@ -223,3 +223,33 @@ TEST_F(Validate, FileErrors) {
 }
 
 }  // namespace
+
+// What the robot and the cell can do, checked before any work: a program its controller cannot
+// run, a pipe the gripper cannot hold anywhere, a base inside the cell.
+TEST_F(Validate, ExportTheRobotsControllerCannotRunIsRefusedAndRunWritesNothing) {
+  const std::string text = edited("export: [rapid, csv, report]", "export: [csv, krl]");
+  EXPECT_HAS(refused(text), "jobs/order.yaml:45:15: export[1]: krl export needs a KUKA robot; abb_irb2400_10 is ABB");
+  const auto before = tree(work_);
+  const RunResult r = run("run jobs/order.yaml --out out --cache off");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_HAS(r.err, "export[1]: krl export needs a KUKA robot");
+  EXPECT_FALSE(fs::exists(work_ / "out" / "pipe1-fiab" / "result.json"));
+}
+
+TEST_F(Validate, PipeTheGripperCannotHoldAnywhereIsRefusedAtTheSections) {
+  std::string text = base_;
+  const std::string narrow = "od_mm: 12, id_mm: 10";
+  for (std::size_t at; (at = text.find(narrow)) != std::string::npos;) text.replace(at, narrow.size(), "od_mm: 22, id_mm: 20");
+  EXPECT_HAS(refused(text), "pipe.sections: no section fits the gripper of abb_irb2400_10, which closes on 6 to 20 mm OD "
+                            "(S1 22 mm, S2 22 mm, S3 22 mm, S4 22 mm, S5 22 mm, S6 22 mm)");
+}
+
+TEST_F(Validate, BaseInsideAnObstacleIsRefusedAtTheMount) {
+  std::string cell = read_file(jobs_ / "cells" / "fiab.yaml");
+  cell.replace(cell.find("position_mm: [2000, 0, 2250]"), 28, "position_mm: [2000, 0, 2300]");
+  cell.replace(cell.find("[rail, base_link]"), 17, "[floor, base_link]");
+  std::ofstream(jobs_ / "cells" / "high.yaml") << cell;
+  EXPECT_HAS(refused(edited("cell: cells/fiab.yaml", "cell: cells/high.yaml")),
+             "jobs/cells/high.yaml:11:3: robot_mount: the base of robot abb_irb2400_10 collides with the cell in every "
+             "configuration: base_link vs rail (intersecting)");
+}

@@ -287,3 +287,31 @@ TEST(ProblemSettings, SchemaDefaultsAreTheSettingsDefaults) {
 
 }  // namespace
 }  // namespace pipegrasp::evaluate
+
+namespace pipegrasp::evaluate {
+namespace {
+
+// A section wider than the gripper's jaws (the shipped robots close on 6 to 20 mm): no grasp
+// there can be held, whatever the robot could reach.
+TEST(Evaluator, GraspOnASectionTheGripperCannotCloseOnIsInfeasible) {
+  const test::Scenario scenario("", test::kTwoWaypoints);
+  ProblemSettings settings = scenario.problem().settings();
+  frame::PipeSpec spec;
+  for (const auto& m : settings.pipe.materials()) spec.materials.push_back(m);
+  for (const auto& n : settings.pipe.nodes()) spec.nodes.push_back(n);
+  spec.sections.push_back({"S1", "A", "B", 0.022, 0.020, "cu", {}});
+  settings.pipe = frame::PipeFrame::build(spec);
+  const Problem wide(settings, scenario.robot(), scenario.problem().collision_model().cell());
+  EvaluationWorkspace workspace(wide);
+  const frame::GridGrasp g{0, 2, 3, 0};
+  GraspReport report;
+  const Evaluation e = evaluate(wide, workspace, g, {}, &report);
+  EXPECT_EQ(e.score.constraint_cost, 2 * static_cast<int>(wide.waypoint_count()));
+  EXPECT_EQ(report.grasp_failure, "section S1 is 22 mm OD; the gripper closes on 6 to 20 mm");
+  EXPECT_EQ(lower_bound(wide, workspace, g), GraspScore::kInfinityCost);
+  EXPECT_TRUE(scenario.problem().gripper_fits(0));
+  EXPECT_FALSE(wide.gripper_fits(0));
+}
+
+}  // namespace
+}  // namespace pipegrasp::evaluate
