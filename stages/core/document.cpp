@@ -1,15 +1,26 @@
 #include "core/document.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstring>
+#include <istream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <streambuf>
+#include <unordered_map>
 #include <vector>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include <nlohmann/json.hpp>
 
@@ -117,6 +128,241 @@ bool only_comments_and_space(std::string_view text) {
     else if (!std::isspace(static_cast<unsigned char>(c))) return false;
   }
   return true;
+}
+
+bool only_space(std::string_view text) {
+  return std::all_of(text.begin(), text.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+}
+
+// Where a control character sits in a scalar: C0 other than tab and line feed, DEL, and the C1
+// controls U+0080..U+009F. None has a use in a pipegrasp document, and some change what the
+// program reads (a NUL ends a file name for the operating system) or what a message shows.
+std::size_t first_control_character(std::string_view text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7F) return i;
+    if (c == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) < 0xA0) return i;
+  }
+  return std::string_view::npos;
+}
+
+std::string code_point_name(std::string_view text, std::size_t at) {
+  unsigned value = static_cast<unsigned char>(text[at]);
+  if (value == 0xC2) value = static_cast<unsigned char>(text[at + 1]);
+  char name[16];
+  std::snprintf(name, sizeof name, "U+%04X", value);
+  return name;
+}
+
+SourceLocation location_at(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null() || mark.line < 0) return {file, 1, 1};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+// A read-only stream over text held elsewhere (the parser reads a document of up to
+// ReadLimits::max_bytes; a copy would double that).
+class TextBuffer : public std::streambuf {
+ public:
+  explicit TextBuffer(std::string_view text) {
+    char* begin = const_cast<char*>(text.data());  // never written: get area only
+    setg(begin, begin, begin + text.size());
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The guard: one pass over yaml-cpp's parser events before any node is built.
+//
+// yaml-cpp 0.7.0's YAML::LoadAll never returns on a document that starts with a token no node
+// can start with (a lone ',', ']' or '}'): every Parser::HandleNextDocument reports another
+// empty document without consuming the token, and LoadAll collects them until memory runs out.
+// The guard counts the documents itself and stops at the first one that consumed nothing (a
+// syntax error at that token). While the events stream it also applies the read limits
+// (values and nesting, aliases unexpanded; check_shape bounds the expansion later), refuses a
+// key given twice in one mapping at its second occurrence (yaml-cpp would keep both and answer
+// lookups with the first, PyYAML with the last) and control characters in scalars, and keeps
+// the field path of the event at hand, so that a syntax error names the nearest field.
+
+class Guard final : public YAML::EventHandler {
+ public:
+  Guard(const std::string& file, const ReadLimits& limits) : file_(file), limits_(limits) {}
+
+  std::size_t documents() const noexcept { return starts_.size(); }
+  const YAML::Mark& document_start(std::size_t i) const { return starts_[i]; }
+  bool root_is_null() const noexcept { return root_null_; }
+  const YAML::Mark& last_mark() const noexcept { return last_; }
+
+  /// Field path of the node the parser is in (the mapping itself while it reads a key).
+  std::string path() const {
+    std::string text;
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& frame = stack_[i];
+      if (frame.map) {
+        if (frame.expecting_key) {
+          if (i + 1 == stack_.size()) break;
+          text += text.empty() ? "?" : ".?";  // inside a key that is itself a collection
+        } else {
+          text += text.empty() ? frame.key : "." + frame.key;
+        }
+      } else {
+        text += "[" + std::to_string(frame.index) + "]";
+      }
+    }
+    return text;
+  }
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    starts_.push_back(mark);
+    stack_.clear();
+    root_null_ = false;
+    last_ = mark;
+  }
+  void OnDocumentEnd() override {}
+
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override {
+    begin_node(mark);
+    if (stack_.empty()) root_null_ = true;
+    if (is_key()) key_of_other_kind();
+    end_node();
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    begin_node(mark);
+    if (is_key()) {
+      const auto scalar = scalar_anchors_.find(anchor);
+      if (scalar != scalar_anchors_.end()) key(scalar->second, mark);
+      else key_of_other_kind();
+    }
+    end_node();
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string& value) override {
+    begin_node(mark);
+    if (const std::size_t at = first_control_character(value); at != std::string_view::npos) {
+      std::string before = value.substr(0, at);
+      if (before.size() > 40) before = "..." + before.substr(before.size() - 37);
+      throw InputError(location_at(file_, mark), is_key() ? path_with_key(value) : path(),
+                       "expected text without control characters, got " + code_point_name(value, at) +
+                           (before.empty() ? std::string(" at the start") : " after '" + before + "'"));
+    }
+    if (anchor != YAML::NullAnchor) scalar_anchors_[anchor] = value;
+    if (is_key()) key(value, mark);
+    end_node();
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    begin_node(mark);
+    if (is_key()) key_of_other_kind();
+    stack_.push_back(Frame{});
+  }
+  void OnSequenceEnd() override {
+    stack_.pop_back();
+    end_node();
+  }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    begin_node(mark);
+    if (is_key()) key_of_other_kind();
+    Frame frame;
+    frame.map = true;
+    stack_.push_back(std::move(frame));
+  }
+  void OnMapEnd() override {
+    stack_.pop_back();
+    end_node();
+  }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool expecting_key = true;  ///< mapping: the next node is a key
+    std::string key;            ///< mapping: the key whose value is being read
+    std::size_t index = 0;      ///< sequence: the index of the item being read
+    std::unordered_map<std::string, YAML::Mark> keys;  ///< mapping: keys so far, first position
+  };
+
+  bool is_key() const { return !stack_.empty() && stack_.back().map && stack_.back().expecting_key; }
+
+  std::string path_with_key(const std::string& key) const {
+    const std::string parent = path();
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+  void begin_node(const YAML::Mark& mark) {
+    last_ = mark;
+    if (++values_ > limits_.max_nodes) {
+      throw InputError(location_at(file_, mark), path(),
+                       "document too large: more than " + std::to_string(limits_.max_nodes) + " values");
+    }
+    if (static_cast<int>(stack_.size()) + 1 > limits_.max_depth) {
+      throw InputError(location_at(file_, mark), path(),
+                       "nested deeper than " + std::to_string(limits_.max_depth) + " levels");
+    }
+  }
+
+  void end_node() {
+    if (stack_.empty()) return;
+    Frame& frame = stack_.back();
+    if (frame.map) frame.expecting_key = !frame.expecting_key;
+    else ++frame.index;
+  }
+
+  void key(const std::string& text, const YAML::Mark& mark) {
+    Frame& frame = stack_.back();
+    const auto [first, inserted] = frame.keys.emplace(text, mark);
+    if (!inserted) {
+      throw InputError(location_at(file_, mark), path_with_key(text),
+                       "duplicate key '" + text + "': it is already given at line " +
+                           std::to_string(first->second.line + 1) + ", column " +
+                           std::to_string(first->second.column + 1) +
+                           "; a key may appear only once in a mapping");
+    }
+    frame.key = text;
+  }
+
+  // A key that is not text (null, a list, a mapping): check_shape refuses it with its position.
+  void key_of_other_kind() { stack_.back().key = "?"; }
+
+  const std::string& file_;
+  const ReadLimits& limits_;
+  std::vector<Frame> stack_;
+  std::vector<YAML::Mark> starts_;
+  std::unordered_map<YAML::anchor_t, std::string> scalar_anchors_;
+  std::size_t values_ = 0;
+  bool root_null_ = false;
+  YAML::Mark last_;
+};
+
+// Runs the guard over `text`; throws InputError for anything that is not exactly one document
+// within the limits, without duplicate keys or control characters.
+void guard_document(const std::string& text, const std::string& file, const ReadLimits& limits) {
+  TextBuffer buffer(text);
+  std::istream stream(&buffer);
+  YAML::Parser parser(stream);
+  Guard guard(file, limits);
+  try {
+    while (parser.HandleNextDocument(guard)) {
+      const std::size_t n = guard.documents();
+      if (n >= 2 && guard.document_start(n - 1).pos == guard.document_start(n - 2).pos) {
+        // The last document consumed nothing: the token at its start begins no node.
+        const YAML::Mark& at = guard.document_start(n - 1);
+        const auto pos = static_cast<std::size_t>(std::max(0, at.pos));
+        const std::string token = pos < text.size() ? text.substr(pos, 1) : std::string();
+        throw InputError(location_at(file, at), guard.path(),
+                         "YAML syntax error: unexpected '" + token + "' where a value was expected",
+                         InputError::Scope::syntax);
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(location_at(file, e.mark.is_null() ? guard.last_mark() : e.mark), guard.path(),
+                     "YAML syntax error: " + e.msg, InputError::Scope::syntax);
+  }
+  if (guard.documents() > 1) {
+    throw InputError::about_file(file, "expected one YAML document, found " + std::to_string(guard.documents()) +
+                                           " (the second starts at line " +
+                                           std::to_string(guard.document_start(1).line + 1) + ")");
+  }
+  if (guard.documents() == 0 || guard.root_is_null()) {
+    throw InputError::about_file(file, "empty document: expected a YAML mapping");
+  }
 }
 
 // Guards the recursive passes below against alias bombs and pathological nesting.
@@ -650,52 +896,75 @@ ScalarKind scalar_kind(const YAML::Node& node) {
 Document Document::load(const std::filesystem::path& file, std::string_view schema_name,
                         const ReadLimits& limits) {
   const std::string name = file.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(file, ec);
-  if (ec || !std::filesystem::exists(status)) throw InputError({name}, "", "file not found");
-  if (!std::filesystem::is_regular_file(status)) throw InputError({name}, "", "not a regular file");
-  const auto size = std::filesystem::file_size(file, ec);
-  if (ec) throw InputError({name}, "", "cannot read file: " + ec.message());
-  if (size > limits.max_bytes) {
-    throw InputError({name}, "", "file too large: " + std::to_string(size) + " bytes, the limit is " +
-                                     std::to_string(limits.max_bytes));
+  // O_NONBLOCK: a FIFO or device put where a file was expected must not block the open; what
+  // was opened is judged by fstat, on the descriptor, so it cannot be swapped after the check.
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == ENOENT) throw InputError::about_file(name, "file not found");
+    if (error == ELOOP) throw InputError::about_file(name, "cannot open: symbolic link loop");
+    throw InputError::about_file(name, std::string("cannot open: ") + std::strerror(error));
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError({name}, "", "cannot open file for reading");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) {
+    throw InputError::about_file(name, std::string("cannot read: ") + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) throw InputError::about_file(name, "is a directory, expected a YAML file");
+  if (!S_ISREG(info.st_mode)) throw InputError::about_file(name, "not a regular file, expected a YAML file");
+  const auto too_large = [&](std::uintmax_t size) {
+    return InputError::about_file(name, "file too large: " + std::to_string(size) + " bytes, the limit is " +
+                                            std::to_string(limits.max_bytes));
+  };
+  if (static_cast<std::uintmax_t>(info.st_size) > limits.max_bytes) throw too_large(static_cast<std::uintmax_t>(info.st_size));
+  // Read at most one byte beyond the limit: a file that grows while it is read is still bounded.
+  std::string text;
+  text.resize(std::min<std::size_t>(static_cast<std::size_t>(info.st_size), limits.max_bytes) + 1);
+  std::size_t have = 0;
+  for (;;) {
+    if (have == text.size()) {
+      if (text.size() > limits.max_bytes) throw too_large(text.size());
+      text.resize(std::min(limits.max_bytes + 1, text.size() * 2 + 4096));
+    }
+    const ssize_t got = ::read(fd, text.data() + have, text.size() - have);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError::about_file(name, std::string("cannot read: ") + std::strerror(errno));
+    }
+    if (got == 0) break;
+    have += static_cast<std::size_t>(got);
+  }
+  text.resize(have);
+  if (text.size() > limits.max_bytes) throw too_large(text.size());
   return parse(std::move(text), name, schema_name, limits);
 }
 
 Document Document::parse_unchecked(std::string text, std::string display_name,
                                    const ReadLimits& limits) {
   if (text.size() > limits.max_bytes) {
-    throw InputError({display_name}, "", "input too large: " + std::to_string(text.size()) +
-                                             " bytes, the limit is " +
-                                             std::to_string(limits.max_bytes));
+    throw InputError::about_file(display_name, "input too large: " + std::to_string(text.size()) +
+                                                   " bytes, the limit is " + std::to_string(limits.max_bytes));
   }
   if (const auto bad = first_invalid_utf8(text); bad != std::string_view::npos) {
-    throw InputError({display_name}, "", "not a UTF-8 text file (binary data at byte " +
-                                             std::to_string(bad) + ")");
+    throw InputError::about_file(display_name, "not a UTF-8 text file (binary data at byte " +
+                                                   std::to_string(bad) + ")");
   }
+  if (only_space(text)) throw InputError::about_file(display_name, "empty file: expected a YAML mapping");
   if (only_comments_and_space(text)) {
-    throw InputError({display_name}, "", "empty file: expected a YAML mapping");
+    throw InputError::about_file(display_name, "only comments: expected a YAML mapping");
   }
-  std::vector<YAML::Node> docs;
+  guard_document(text, display_name, limits);
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);  // exactly one document: the guard has counted them
   } catch (const YAML::Exception& e) {
-    SourceLocation where{display_name, e.mark.is_null() ? 0 : e.mark.line + 1,
-                         e.mark.is_null() ? 0 : e.mark.column + 1};
-    throw InputError(where, "", "YAML syntax error: " + e.msg);
+    throw InputError(location_at(display_name, e.mark), "", "YAML syntax error: " + e.msg,
+                     InputError::Scope::syntax);
   }
-  if (docs.empty() || docs[0].IsNull()) {
-    throw InputError({display_name}, "", "empty file: expected a YAML mapping");
-  }
-  if (docs.size() > 1) {
-    throw InputError({display_name, docs[1].Mark().line + 1, docs[1].Mark().column + 1}, "",
-                     "expected one YAML document, found " + std::to_string(docs.size()));
-  }
-  Document doc(std::move(display_name), docs[0]);
+  Document doc(std::move(display_name), std::move(root));
   WalkBudget budget{limits};
   check_shape(doc, doc.root_, 1, budget, "");
   return doc;
@@ -704,6 +973,9 @@ Document Document::parse_unchecked(std::string text, std::string display_name,
 Document Document::parse(std::string text, std::string display_name, std::string_view schema_name,
                          const ReadLimits& limits) {
   Document doc = parse_unchecked(std::move(text), std::move(display_name), limits);
+  if (!doc.root_.IsMap()) {
+    throw InputError::about_file(doc.file_, "expected a YAML mapping, got " + describe_node(doc.root_));
+  }
   check_against_schema(root_field(doc), schema_name);
   apply_defaults(*SchemaLibrary::instance().root(schema_name), doc.root_);
   return doc;

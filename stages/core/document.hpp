@@ -28,13 +28,21 @@ class Document {
  public:
   /// Reads `file`, validates it against the embedded schema `schema_name` (e.g. "order") and
   /// fills in defaults. Throws InputError naming the file, field and expectation on any
-  /// problem: missing or unreadable file, too large, empty, binary, YAML syntax, schema.
+  /// problem. Problems with the file as a whole are InputError::Scope::file at `FILE:1:1:
+  /// (file)`: missing, unreadable, a directory or other non-regular file (never opened in a way
+  /// that could block), larger than `limits.max_bytes`, not UTF-8, empty, only comments, not
+  /// exactly one YAML document, a document that is not a mapping. YAML syntax errors are
+  /// Scope::syntax at their position and the nearest field. Everything else (schema, limits on
+  /// values and nesting, a key given twice in one mapping, reported at the second, a control
+  /// character other than tab and line feed in any scalar) is Scope::value at the value.
+  /// Never hangs: every pass is bounded by `limits` and the file's size.
   static Document load(const std::filesystem::path& file, std::string_view schema_name,
                        const ReadLimits& limits = {});
   /// Same from text in memory; `display_name` stands in for the file name in messages.
   static Document parse(std::string text, std::string display_name, std::string_view schema_name,
                         const ReadLimits& limits = {});
-  /// Parses without schema validation or defaults (for tools that check schemas themselves).
+  /// Parses without schema validation or defaults (for tools that check schemas themselves):
+  /// every check of load() but the schema's, and the root may be any value but null.
   static Document parse_unchecked(std::string text, std::string display_name,
                                   const ReadLimits& limits = {});
 
