@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -323,6 +324,80 @@ Eigen::Matrix<double, 6, 1> numeric_twist(const Fk& fk, Joints q, int i) {
   return twist;
 }
 
+// One joint's sign and offset that make the analytic model reproduce the chain: the usual
+// mistake in a robot file. An offset wrong at joint j leaves the axes of joints 1..j where they
+// were and moves those after it, so the first axis that differs is not the joint to fix; this
+// tests the hypothesis itself instead. `chain` and the model are compared at the TCP.
+struct ConventionFix {
+  int joint = -1;
+  double sign = 1;    ///< the model's sign that fits
+  double offset = 0;  ///< the model's offset that fits (rad, in (−π, π])
+};
+
+template <typename Chain>
+std::optional<ConventionFix> find_convention_fix(const AnalyticModel& model, const Chain& chain,
+                                                 const Eigen::Isometry3d& flange_T_tcp,
+                                                 const std::vector<Joints>& configurations) {
+  constexpr double kTolerance = 1e-8;  // the fit's own precision is about 1e-12
+  const auto distance = [&](const AnalyticModel& m, const Joints& q) {
+    const Eigen::Isometry3d a = chain(q), b = analytic_forward(m, q) * flange_T_tcp;
+    return (a.translation() - b.translation()).norm() + rotation_angle(a.linear(), b.linear());
+  };
+  const Joints& q = configurations.front();
+  for (int j = 0; j < kDof; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    for (const double sign : {model.sign[index], -model.sign[index]}) {
+      AnalyticModel m = model;
+      m.sign[index] = sign;
+      const auto at = [&](double offset) {
+        m.offset[index] = offset;
+        return distance(m, q);
+      };
+      // A coarse scan, then golden sections around its three lowest local minima.
+      constexpr int kSteps = 720;
+      constexpr double kStep = 2 * kPi / kSteps;
+      std::vector<double> scan(kSteps);
+      for (int k = 0; k < kSteps; ++k) scan[static_cast<std::size_t>(k)] = at(-kPi + k * kStep);
+      std::vector<int> minima;
+      for (int k = 0; k < kSteps; ++k) {
+        const double here = scan[static_cast<std::size_t>(k)];
+        if (here <= scan[static_cast<std::size_t>((k + kSteps - 1) % kSteps)] &&
+            here <= scan[static_cast<std::size_t>((k + 1) % kSteps)]) {
+          minima.push_back(k);
+        }
+      }
+      std::sort(minima.begin(), minima.end(), [&](int a, int b) {
+        return scan[static_cast<std::size_t>(a)] < scan[static_cast<std::size_t>(b)];
+      });
+      if (minima.size() > 3) minima.resize(3);
+      for (const int k : minima) {
+        double lo = -kPi + (k - 1) * kStep, hi = -kPi + (k + 1) * kStep;
+        constexpr double kGolden = 0.6180339887498949;
+        for (int iteration = 0; iteration < 80; ++iteration) {
+          const double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
+          if (at(a) < at(b)) hi = b;
+          else lo = a;
+        }
+        const double offset = std::remainder(0.5 * (lo + hi), 2 * kPi);
+        m.offset[index] = offset;
+        const bool fits = std::all_of(configurations.begin(), configurations.end(),
+                                      [&](const Joints& x) { return distance(m, x) <= kTolerance; });
+        if (fits) return ConventionFix{j, sign, offset};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::string format_degrees(double rad) {
+  double deg = std::round(rad_to_deg(rad) * 1e6) / 1e6;
+  if (deg == 0) deg = 0;  // no "-0"
+  std::ostringstream s;
+  s.precision(10);
+  s << deg;
+  return s.str();
+}
+
 }  // namespace
 
 // ----- loading -----------------------------------------------------------------------------------
@@ -470,13 +545,46 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
     const auto chain_fk = [&](const Joints& x) { return robot.chain_pose(x); };
     const auto model_fk = [&](const Joints& x) { return analytic_forward(robot.model_, x); };
     std::string where = "the fixed transform to tip link '" + tip_name + "' (c4 / flange)";
-    for (int i = 0; i < kDof; ++i) {
-      const auto difference =
-          (numeric_twist(chain_fk, q, i) - numeric_twist(model_fk, q, i)).norm();
-      if (difference > 1e-6) {
-        where = "joint '" + robot.joints_[static_cast<std::size_t>(i)].name + "' (" + ordinal(i) +
-                " joint): its axis differs";
-        break;
+    // Field holds a YAML::Node, whose assignment would write into the document: emplaced, not assigned.
+    std::optional<Field> at;
+    // First the mistake a file usually makes, one joint's sign or offset, named with the value
+    // that fits; failing that, the first joint whose axis differs.
+    std::vector<Joints> configurations{q};
+    std::mt19937_64 check_rng(kConsistencySeed + 1);
+    for (int c = 0; c < 32; ++c) {
+      Joints x{};
+      for (int i = 0; i < kDof; ++i) {
+        const JointLimit& lim = robot.joints_[static_cast<std::size_t>(i)].limit;
+        x[static_cast<std::size_t>(i)] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(check_rng);
+      }
+      configurations.push_back(x);
+    }
+    const auto tcp_chain = [&](const Joints& x) { return robot.chain_pose(x) * robot.flange_T_tcp_; };
+    if (const auto fix = find_convention_fix(robot.model_, tcp_chain, robot.flange_T_tcp_, configurations)) {
+      const auto j = static_cast<std::size_t>(fix->joint);
+      where = "joint '" + robot.joints_[j].name + "' (" + ordinal(fix->joint) + " joint): ";
+      const bool reversed = fix->sign != robot.model_.sign[j];
+      const bool moved = std::fabs(std::remainder(fix->offset - robot.model_.offset[j], 2 * kPi)) > 1e-9;
+      const std::string index = "[" + std::to_string(j) + "]";
+      const std::string sign_text = fix->sign > 0 ? "1" : "-1";
+      if (reversed) {
+        at.emplace(ik_field["joint_signs"][j]);
+        where += "its direction is reversed: joint_signs" + index + " should be " + sign_text;
+        if (moved) where += " and joint_offsets_deg" + index + " " + format_degrees(fix->offset);
+      } else {
+        at.emplace(ik_field["joint_offsets_deg"][j]);
+        where += "its zero differs: joint_offsets_deg" + index + " should be " + format_degrees(fix->offset) +
+                 ", not " + format_degrees(robot.model_.offset[j]);
+      }
+    } else {
+      for (int i = 0; i < kDof; ++i) {
+        const auto difference =
+            (numeric_twist(chain_fk, q, i) - numeric_twist(model_fk, q, i)).norm();
+        if (difference > 1e-6) {
+          where = "joint '" + robot.joints_[static_cast<std::size_t>(i)].name + "' (" + ordinal(i) +
+                  " joint): its axis differs";
+          break;
+        }
       }
     }
     std::ostringstream m;
@@ -485,7 +593,7 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
       << urdf.display << " first at " << where << "; at q = " << format_joints(q)
       << " rad the TCP differs by " << std::scientific << dp << " m and " << dr
       << " rad (allowed 1e-9); check the parameters, joint_signs and joint_offsets_deg";
-    ik_field.fail(m.str());
+    (at ? *at : ik_field).fail(m.str());
   }
   return robot;
 }

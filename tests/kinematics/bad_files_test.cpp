@@ -47,8 +47,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"short_chain.yaml", {"tip_link", "4 moving joints", "6-axis"}},
         BadFile{"opw_mismatch.yaml",
                 {"ik", "disagrees with the URDF chain", "joint_5", "TCP differs"}},
-        BadFile{"sign_mismatch.yaml", {"ik", "disagrees", "joint 'joint_4'"}},
-        BadFile{"offset_mismatch.yaml", {"ik", "disagrees", "joint 'joint_4'"}},
+        BadFile{"sign_mismatch.yaml",
+                {"ik.joint_signs[3]", "disagrees", "joint 'joint_4' (4th joint): its direction is reversed: "
+                 "joint_signs[3] should be 1"}},
+        BadFile{"offset_mismatch.yaml",
+                {"ik.joint_offsets_deg[2]", "disagrees", "joint 'joint_3' (3rd joint): its zero differs: "
+                 "joint_offsets_deg[2] should be -90, not 0"}},
         BadFile{"negative_range.yaml", {"negative_range.urdf:", "joint_3", "negative range"}},
         BadFile{"urdf_outside_root.yaml", {"urdf", "leaves the allowed directory"}},
         BadFile{"bad_schema.yaml", {"bad_schema.yaml:", "gripper.collision[0]"}}),
