@@ -103,6 +103,8 @@ Cell Cell::load(const std::filesystem::path& file, const std::filesystem::path& 
   const Field allowed = root["allowed_collisions"];
   for (std::size_t i = 0; i < allowed.size(); ++i) {
     cell.allowed_pairs_.emplace_back(allowed[i][0].as_string(), allowed[i][1].as_string());
+    cell.allowed_pair_origins_.push_back({frame::Origin{allowed[i][0].location(), allowed[i][0].path()},
+                                          frame::Origin{allowed[i][1].location(), allowed[i][1].path()}});
   }
   return cell;
 }

@@ -4,6 +4,7 @@
 // robot is mounted, and the pairs of names that may touch. Read from a cell file
 // (schemas/cell.schema.yaml); immutable and shared by all threads.
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+
+#include "frame/pipe_frame.hpp"
 
 namespace fcl {
 template <typename S>
@@ -52,6 +55,11 @@ class Cell {
   const std::vector<std::pair<std::string, std::string>>& allowed_pairs() const noexcept {
     return allowed_pairs_;
   }
+  /// Where each name of allowed_pairs() is given in the file (parallel to it), so that a name
+  /// that turns out to match nothing once the robot is known can be reported at its field.
+  const std::vector<std::array<frame::Origin, 2>>& allowed_pair_origins() const noexcept {
+    return allowed_pair_origins_;
+  }
   int obstacle_index(const std::string& name) const;
 
  private:
@@ -61,6 +69,7 @@ class Cell {
   std::vector<int> fixture_;
   Eigen::Isometry3d robot_mount_ = Eigen::Isometry3d::Identity();
   std::vector<std::pair<std::string, std::string>> allowed_pairs_;
+  std::vector<std::array<frame::Origin, 2>> allowed_pair_origins_;
 };
 
 }  // namespace pipegrasp::collision

@@ -234,10 +234,13 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
                        [&](const Body& b) { return b.acm_name == name; }) ||
            std::any_of(links.begin(), links.end(), [&](const auto& l) { return l.name == name; });
   };
-  for (const auto& [a, b] : cell.allowed_pairs()) {
-    for (const std::string& name : {a, b}) {
+  for (std::size_t p = 0; p < cell.allowed_pairs().size(); ++p) {
+    const auto& [a, b] = cell.allowed_pairs()[p];
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::string& name = k == 0 ? a : b;
       if (cell.obstacle_index(name) < 0 && !names_body(name) && name != "pipe") {
-        throw InputError({cell.file().string()}, "allowed_collisions",
+        const frame::Origin& origin = cell.allowed_pair_origins()[p][k];
+        throw InputError(origin.where, origin.path,
                          "'" + name + "' is neither an obstacle, a link of robot '" +
                              robot.name() + "', a gripper part nor 'pipe'");
       }
