@@ -94,10 +94,19 @@ struct Busy : CacheError {
   using CacheError::CacheError;
 };
 
+// SQLite reports a full disk as SQLITE_FULL, or, where the write failed outright, as an I/O
+// error whose system errno is ENOSPC (or EDQUOT, a quota).
+bool is_full(sqlite3* db, int rc) {
+  if ((rc & 0xFF) == SQLITE_FULL) return true;
+  const int system_error = db ? sqlite3_system_errno(db) : 0;
+  return (rc & 0xFF) == SQLITE_IOERR && (system_error == ENOSPC || system_error == EDQUOT);
+}
+
 [[noreturn]] void fail(sqlite3* db, int rc, std::string_view what) {
   std::string message = std::string(what) + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
   if (is_busy(rc)) throw Busy(message);
   if (is_bad_file_code(rc)) throw BadFile(db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  if (is_full(db, rc)) throw CacheDiskFullError(message);
   throw CacheError(message);
 }
 
@@ -197,6 +206,7 @@ void exec(sqlite3* db, const std::string& sql) {
   const int code = sqlite3_extended_errcode(db);
   if (is_bad_file_code(code)) throw BadFile(message);
   if (is_busy(code)) throw Busy("running `" + sql + "`: " + message);
+  if (is_full(db, code)) throw CacheDiskFullError("running `" + sql + "`: " + message);
   throw CacheError("running `" + sql + "`: " + message);
 }
 
@@ -325,7 +335,7 @@ DbHandle open_connection(const std::string& name, bool read_only, const MemoStor
 // Checks that `db` (database `db_name` of the connection) is a usable cache of a version this
 // code knows, without changing it. Returns its user_version; 0 means an empty file. Throws
 // BadFile or CacheVersionError.
-int inspect(sqlite3* db, const std::string& db_name, bool quick_check) {
+int inspect(sqlite3* db, const std::string& db_name, bool integrity_check) {
   const int version = static_cast<int>(query_int(db, "PRAGMA \"" + db_name + "\".user_version"));
   if (version > kSchemaVersion) {
     throw CacheVersionError("schema version " + std::to_string(version) +
@@ -346,10 +356,13 @@ int inspect(sqlite3* db, const std::string& db_name, bool quick_check) {
     const auto problems = schema_differences(db, db_name);
     if (!problems.empty()) throw BadFile("wrong schema: " + join(problems, "; "));
   }
-  if (quick_check && version > 0) {
-    const auto result = query_column(db, "PRAGMA \"" + db_name + "\".quick_check(10)");
+  // integrity_check, not quick_check: quick_check does not compare an index with its table, and
+  // a corrupt index gives wrong lookups silently. This is the check verify() makes, so a file
+  // this function accepts is one `pipegrasp cache verify` accepts too.
+  if (integrity_check && version > 0) {
+    const auto result = query_column(db, "PRAGMA \"" + db_name + "\".integrity_check(10)");
     if (result != std::vector<std::string>{"ok"}) {
-      throw BadFile("failed quick_check: " + join(result, "; "));
+      throw BadFile("failed integrity_check: " + join(result, "; "));
     }
   }
   return version;
@@ -480,6 +493,17 @@ struct MemoStore::Impl {
   void flush_locked() {
     if (!db || pending.empty()) return;
     std::uint64_t written = 0, duplicates = 0, conflicts = 0;
+    // A failed flush drops its records: they are results that can be computed again, and kept
+    // they would fail every later flush the same way (a full disk stays full).
+    struct DropOnFailure {
+      Impl& impl;
+      bool done = false;
+      ~DropOnFailure() {
+        if (done) return;
+        impl.counters.records_dropped += impl.pending.size();
+        impl.pending.clear();
+      }
+    } drop_on_failure{*this};
     write_transaction([&] {
       written = duplicates = conflicts = 0;
       std::string current_context;
@@ -506,6 +530,7 @@ struct MemoStore::Impl {
         }
       }
     });
+    drop_on_failure.done = true;
     pending.clear();
     counters.records_written += written;
     counters.put_duplicates += duplicates;
@@ -607,7 +632,16 @@ MemoStore MemoStore::open(const fs::path& path, const MemoStoreOptions& options)
     if (!exists && !options.create_if_missing) {
       throw CacheFileError("no cache file at " + path.string());
     }
-    if (!exists && path.has_parent_path()) fs::create_directories(path.parent_path());
+    if (!exists && path.has_parent_path()) {
+      fs::create_directories(path.parent_path(), ec);
+      if (ec == std::errc::no_space_on_device) {
+        throw CacheDiskFullError("cannot create the cache's directory " + path.parent_path().string() + ": " +
+                                 ec.message());
+      }
+      if (ec) {
+        throw CacheError("cannot create the cache's directory " + path.parent_path().string() + ": " + ec.message());
+      }
+    }
     OpenLock lock(path);
     for (int attempt = 0;; ++attempt) {
       try {

@@ -33,7 +33,7 @@
 //
 // Faults on open. When MemoStoreOptions::recover is true (the default), a file that is not a
 // usable cache — truncated, not an SQLite database, an SQLite database with other tables, or
-// failing `PRAGMA quick_check` — is moved aside to `<file>.corrupt-<YYYYMMDDTHHMMSSZ>` (UTC;
+// failing `PRAGMA integrity_check` — is moved aside to `<file>.corrupt-<YYYYMMDDTHHMMSSZ>` (UTC;
 // its -wal and -shm likewise, unless SQLite already discarded an invalid -wal) and replaced
 // by a fresh, empty cache; open() then succeeds and warnings() describes what happened. The
 // run goes on with an empty cache, so its results equal a run without a cache. A file written
@@ -44,7 +44,8 @@
 //
 // Errors. Problems with a file the user named (missing with create_if_missing off, not a
 // cache, newer version) are CacheFileError. Failures while using a good store (disk full, I/O
-// error, lock timeout after all retries) are CacheError. Both carry SQLite's message.
+// error, lock timeout after all retries) are CacheError; a full disk, on open or later, is its
+// subclass CacheDiskFullError. All carry SQLite's message.
 
 #include <chrono>
 #include <cstddef>
@@ -81,6 +82,13 @@ class CacheFileError : public CacheError {
   using CacheError::CacheError;
 };
 
+/// A write that failed because the file system under the cache is full (SQLITE_FULL, ENOSPC,
+/// EDQUOT). Callers go on without the cache: the results do not depend on it.
+class CacheDiskFullError : public CacheError {
+ public:
+  using CacheError::CacheError;
+};
+
 /// A cache file whose schema version is newer than kSchemaVersion.
 class CacheVersionError : public CacheFileError {
  public:
@@ -108,8 +116,10 @@ struct MemoStoreOptions {
   /// Create the file (and its directory) when it does not exist. When false a missing file is
   /// a CacheFileError.
   bool create_if_missing = true;
-  /// Run `PRAGMA quick_check` on open (about 3 ms per MB of cache, 60 ms for 100,000
-  /// records), which is what finds a truncated file. Turn off only for files known to be good.
+  /// Run `PRAGMA integrity_check` on open, the check verify() makes, so that open() and
+  /// `pipegrasp cache verify` agree on what a usable cache is (quick_check, cheaper, misses an
+  /// index that disagrees with its table). It finds a truncated file. Turn off only for files
+  /// known to be good.
   bool check_on_open = true;
 };
 
@@ -122,6 +132,7 @@ struct Counters {
   std::uint64_t put_duplicates = 0;   ///< flushed records whose key was stored with this value
   std::uint64_t put_conflicts = 0;    ///< flushed records whose key was stored with another value
   std::uint64_t transactions = 0;     ///< write transactions committed by this connection
+  std::uint64_t records_dropped = 0;  ///< buffered records discarded by flushes that failed
 };
 
 struct Stats {
@@ -207,7 +218,10 @@ class MemoStore {
   std::vector<std::optional<std::string>> get_many(RecordKind kind, std::string_view context,
                                                    std::span<const std::int64_t> indices);
 
-  /// Writes every buffered record in one transaction. No-op when nothing is buffered.
+  /// Writes every buffered record in one transaction. No-op when nothing is buffered. When the
+  /// transaction fails (CacheError, CacheDiskFullError on a full disk) the buffered records are
+  /// discarded (Counters::records_dropped): they can be computed again, and the store stays
+  /// usable, so a later flush, or the destructor's, does not fail on them again.
   void flush();
   /// Records buffered and not yet flushed.
   std::size_t pending() const;

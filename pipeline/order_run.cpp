@@ -115,6 +115,9 @@ cache::MemoStore open_cache(const std::string& option) {
   } catch (const cache::CacheVersionError& e) {
     std::cerr << "pipegrasp: warning: " << e.what() << "; going on without the cache\n";
     return cache::MemoStore::disabled();
+  } catch (const cache::CacheDiskFullError& e) {
+    std::cerr << "pipegrasp: warning: cache " << option << ": " << e.what() << "; going on without the cache\n";
+    return cache::MemoStore::disabled();
   } catch (const cache::CacheError& e) {
     throw InputError({option}, "--cache", e.what());
   }

@@ -72,8 +72,8 @@ struct DeformationCacheUse {
 /// Opens the evaluation cache named by a --cache option: "off" gives MemoStore::disabled();
 /// otherwise the file is opened (created, or recovered with a warning on stderr, as
 /// MemoStore::open does). A cache written by a newer pipegrasp is left untouched and the run
-/// goes on without a cache, with a warning. Any other file that cannot be opened is bad input
-/// (InputError naming --cache).
+/// goes on without a cache, with a warning; so does a cache on a full disk. Any other file that
+/// cannot be opened is bad input (InputError naming --cache).
 cache::MemoStore open_cache(const std::string& option);
 
 struct OrderRunSettings {

@@ -1,11 +1,16 @@
 // Faults: bad files on open, processes killed mid-write, several processes on one file.
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sqlite3.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <fstream>
@@ -144,6 +149,98 @@ TEST(MemoStoreFaults, ExtraTableIsMovedAside) {
   make_cache(file, 10);
   sql(file, "CREATE TABLE notes (t TEXT);");
   expect_recovery(file, "version 1, an extra table");
+}
+
+std::string query_text(const fs::path& file, const std::string& statement) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, statement.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::string text;
+  if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+    text = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return text;
+}
+
+// quick_check reads every page but does not compare an index with its table: a cache whose
+// primary-key index belongs to another table passes it and gives wrong lookups. open() must
+// refuse it as `cache verify` does.
+TEST(MemoStoreFaults, AnIndexThatDisagreesWithItsTableIsMovedAside) {
+  const auto file = scratch_dir("MemoStoreFaults.Index") / "c.sqlite";
+  {
+    MemoStore store = MemoStore::open(file);
+    const std::string ctx = test_context(0);
+    for (int i = 0; i < 300; ++i) store.put(kEval, ctx, i, test_value(kEval, ctx, i));
+    for (int i = 0; i < 100; ++i) store.put(kDef, ctx, i * 3 + 1, test_value(kDef, ctx, i * 3 + 1));
+  }
+  const std::string evaluations = query_text(file, "SELECT rootpage FROM sqlite_schema WHERE name = 'sqlite_autoindex_grasp_evaluations_1'");
+  const std::string deformations = query_text(file, "SELECT rootpage FROM sqlite_schema WHERE name = 'sqlite_autoindex_deformations_1'");
+  ASSERT_FALSE(evaluations.empty());
+  ASSERT_FALSE(deformations.empty());
+  sql(file, "PRAGMA writable_schema = ON; UPDATE sqlite_schema SET rootpage = " + deformations +
+                " WHERE name = 'sqlite_autoindex_grasp_evaluations_1'; UPDATE sqlite_schema SET rootpage = " +
+                evaluations + " WHERE name = 'sqlite_autoindex_deformations_1'; PRAGMA writable_schema = OFF;");
+  ASSERT_EQ(query_text(file, "PRAGMA quick_check"), "ok") << "the damage must be one quick_check misses";
+  ASSERT_NE(query_text(file, "PRAGMA integrity_check"), "ok");
+  expect_recovery(file, "an index that disagrees with its table");
+}
+
+// Makes `dir` a tmpfs of `kib` KiB in a mount namespace of this process alone (each test runs
+// in its own process under CTest), so nothing outside sees it or has to unmount it.
+bool private_tmpfs(const fs::path& dir, int kib, std::string& why) {
+  const std::string prefix = "cannot mount a small tmpfs in a private mount namespace (needs root or CAP_SYS_ADMIN): ";
+  if (::unshare(CLONE_NEWNS) != 0) {
+    why = prefix + "unshare: " + std::strerror(errno);
+    return false;
+  }
+  if (::mount("none", "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
+    why = prefix + "making / private: " + std::strerror(errno);
+    return false;
+  }
+  const std::string options = "size=" + std::to_string(kib) + "k";
+  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+    why = prefix + "mount: " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+TEST(MemoStoreFaults, AFlushOnAFullDiskDropsItsRecordsAndTheStoreGoesOn) {
+  const auto dir = scratch_dir("MemoStoreFaults.FullDisk") / "fs";
+  fs::create_directories(dir);
+  std::string why;
+  if (!private_tmpfs(dir, 256, why)) GTEST_SKIP() << why;
+  MemoStoreOptions options;
+  options.flush_every = 1'000'000;
+  MemoStore store = MemoStore::open(dir / "c.sqlite", options);
+  const std::string ctx = test_context(0);
+  store.put(kEval, ctx, 0, test_value(kEval, ctx, 0));
+  store.flush();  // room for a little
+  for (int i = 1; i < 4000; ++i) store.put(kEval, ctx, i, test_value(kEval, ctx, i));  // 800 kB
+  EXPECT_THROW(store.flush(), CacheDiskFullError);
+  EXPECT_EQ(store.pending(), 0u);
+  EXPECT_EQ(store.counters().records_dropped, 3999u);
+  EXPECT_NO_THROW(store.flush());  // nothing left to fail on
+  EXPECT_EQ(store.get(kEval, ctx, 0), test_value(kEval, ctx, 0));
+  EXPECT_EQ(store.get(kEval, ctx, 1), std::nullopt);
+}
+
+TEST(MemoStoreFaults, OpeningOnAFullDiskIsADiskFullError) {
+  const auto dir = scratch_dir("MemoStoreFaults.FullAtOpen") / "fs";
+  fs::create_directories(dir);
+  std::string why;
+  if (!private_tmpfs(dir, 64, why)) GTEST_SKIP() << why;
+  {
+    std::ofstream filler(dir / "filler", std::ios::binary);
+    const std::string block(4096, 'x');
+    while (filler.write(block.data(), static_cast<std::streamsize>(block.size()))) {
+    }
+  }
+  EXPECT_THROW((void)MemoStore::open(dir / "c.sqlite"), CacheDiskFullError);
+  EXPECT_THROW((void)MemoStore::open(dir / "sub" / "c.sqlite"), CacheError);
 }
 
 TEST(MemoStoreFaults, NewerVersionIsRefusedAndLeftUntouched) {
