@@ -35,6 +35,10 @@ void add_run_command(CLI::App& app) {
   cmd->callback([options] {
     const auto started = std::chrono::steady_clock::now();
     const OrderContext context = load_order_context(options->order, options->root);
+    const std::filesystem::path file = std::filesystem::path(options->out) / context.order.id / "result.json";
+    // Before the optimisation: a bad --out is bad input, found at once.
+    check_output_directory(options->out, "--out");
+    remove_stale_temporaries(file.parent_path());
     const evaluate::Problem& problem = *context.problem;
     parse::OptimiserSettings settings = context.order.optimiser;
     if (!options->algo.empty()) settings.algorithm = options->algo;
@@ -50,15 +54,18 @@ void add_run_command(CLI::App& app) {
     cache::MemoStore store = open_cache(options->cache);
     run_settings.store = &store;
     OrderRunOutcome outcome = run_order(context, run_settings);
-    store.flush();
+    try {
+      store.flush();
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache write failed, records not stored: " << e.what() << '\n';
+    }
     RunInfo& run = outcome.run;
     const frame::GridGrasp& best = outcome.best;
     const evaluate::GraspReport& report = outcome.report;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto doc = result_json(problem, best, report, run);
-    const std::filesystem::path file = std::filesystem::path(options->out) / context.order.id / "result.json";
-    write_file_atomically(file, doc.dump(2) + "\n");
-    write_order_outputs(problem, best, report, doc, file.parent_path());
+    publish_order_outputs(file, doc.dump(2) + "\n",
+                          [&] { write_order_outputs(problem, best, report, doc, file.parent_path()); });
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "
               << doc["grasp"]["label"].get<std::string>() << " cost "
               << (report.score.feasible() ? std::to_string(report.score.total) : "-") << " constraint "

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "frame/pipe_frame.hpp"
 #include "collision/collision_model.hpp"
+#include "order_context.hpp"
 #include "parse/order.hpp"
 
 namespace pipegrasp::cli {
@@ -25,11 +26,8 @@ void add_validate_command(CLI::App& app) {
     // still fails the command; the first bad file's message is the one reported.
     for (const auto& file : options->orders) {
       const parse::Order order = parse::load_order(file, options->root);
-      const collision::Cell cell = collision::Cell::load(order.cell_file, order.allowed_root);
-      kinematics::RobotLoadOptions robot_options;
-      robot_options.allowed_root = order.allowed_root;
-      robot_options.world_T_mount = cell.robot_mount();
-      const kinematics::Robot robot = kinematics::Robot::load(order.robot_file, robot_options);
+      const collision::Cell cell = load_order_cell(order);
+      const kinematics::Robot robot = load_order_robot(order, cell);
       const collision::CollisionModel collision_model(robot, cell, order.pipe, {});
       const frame::GraspGrid grid(order.pipe, order.grid.len_step_mm, order.grid.phi_step_deg);
       std::cout << file << ": ok: order " << order.id << ", " << order.pipe.sections().size()
