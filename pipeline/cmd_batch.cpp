@@ -2,33 +2,52 @@
 // optimised and written to OUT/<order id>/result.json; OUT/summary.json and OUT/summary.md list
 // one row per order. One bad order never stops the others.
 //
-// Which files are orders: every `*.yaml` or `*.yml` file under DIR, recursively, except in
-// directories named robots, cells, meshes, urdf or slurm (the documents orders reference) and
-// hidden files and directories. A file there that is not a valid order is reported as an
-// invalid order rather than skipped, so a typo never makes an order silently disappear.
-// Orders are processed in the order of their paths relative to DIR (byte-wise), which fixes
-// what `--shard K/N` means: the orders whose 0-based index i satisfies i mod N = K − 1.
+// Which files are orders: every `*.yaml` or `*.yml` file under DIR, recursively, symbolic links
+// followed, except in directories named robots, cells, meshes, urdf or slurm (the documents
+// orders reference) and hidden files and directories. A file there that is not a valid order is
+// reported as an invalid order rather than skipped, so a typo never makes an order silently
+// disappear; so is every entry the walk cannot treat as an order (a directory named *.yaml, a
+// broken link named *.yaml, a link loop, a directory that leads back to an ancestor, an entry
+// or directory that cannot be read). Orders are processed in the order of their paths relative
+// to DIR (byte-wise), which fixes what `--shard K/N` means: the orders whose 0-based index i
+// satisfies i mod N = K − 1.
+//
+// Before any work OUT is checked (check_output_directory: a file, read-only, full or without
+// permission is bad input), the temporaries killed runs left in OUT are removed and the last
+// batch's summaries too, so that a summary exists only for a batch that ended.
 //
 // Resuming. Each result.json carries `input_hash`, a digest of the order file's contents, its
 // context key (cache_keys.hpp: robot, cell, meshes, evaluator version, ...) and the effective
 // optimiser settings. A rerun skips an order whose result.json exists with the same input hash
-// and redoes every other. Results are written atomically, so a killed batch leaves either a
-// complete result.json or none.
+// and redoes every other. An order's outputs are published together (publish_order_outputs:
+// the old result.json removed, the programs written, the new result.json last, each file
+// atomically), so a killed batch leaves either a complete result.json beside its own programs
+// or none.
 //
 // Parallelism. `--jobs N` runs N orders at once, each with max(1, threads / N) evaluation
 // threads; results do not depend on either number (ParallelEvaluator's guarantee), and rows
 // are reported in path order whatever order they finish in.
 //
-// Exit status: 1 when some order failed with an internal error, else 2 when some order was
-// invalid, else 0 (an infeasible order is a success: its result says why). summary.json's
-// `exit_status` and `outcome` say the same.
+// Signals. On SIGINT or SIGTERM no new order starts, running ones are abandoned at their next
+// evaluation batch, and the cache flush and the summaries of what was done follow; a second
+// signal ends the process at once. Orders not finished are `stopped` rows.
+//
+// Exit status: 128 + the signal (130, 143) when stopped by one, else 1 when some order failed
+// with an internal error, else 2 when some order was invalid, else 0 (an infeasible order is a
+// success: its result says why). summary.json's `exit_status` and `outcome` say the same. A
+// cache that fails on the way (a full disk) is a warning: results do not depend on it.
 
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -40,6 +59,7 @@
 #include "cache/content_hash.hpp"
 #include "cache_keys.hpp"
 #include "commands.hpp"
+#include "core/document.hpp"
 #include "core/input_error.hpp"
 #include "export/report.hpp"
 #include "order_context.hpp"
@@ -63,9 +83,9 @@ struct BatchOptions {
 };
 
 struct Row {
-  std::string file;  ///< relative to DIR
+  std::string file;  ///< relative to DIR, control characters escaped
   std::optional<std::string> id;
-  std::string status = "error";  ///< ok | infeasible | invalid | error
+  std::string status = "error";  ///< ok | infeasible | invalid | error | stopped
   std::optional<std::string> grasp;
   std::optional<double> cost;
   std::optional<int> constraint_cost;
@@ -82,23 +102,104 @@ bool skipped_directory(const fs::path& name) {
          text == "urdf" || text == "slurm";
 }
 
-std::vector<fs::path> discover(const fs::path& dir) {
-  std::vector<fs::path> files;
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink);
-       it != fs::recursive_directory_iterator(); ++it) {
-    const fs::path name = it->path().filename();
-    if (it->is_directory()) {
-      if (skipped_directory(name)) it.disable_recursion_pending();
-      continue;
-    }
-    const std::string ext = it->path().extension().string();
-    if (!it->is_regular_file() || name.string().starts_with('.') || (ext != ".yaml" && ext != ".yml")) continue;
-    files.push_back(fs::relative(it->path(), dir));
-  }
-  std::sort(files.begin(), files.end(),
-            [](const fs::path& a, const fs::path& b) { return a.generic_string() < b.generic_string(); });
-  return files;
+bool yaml_name(const fs::path& name) {
+  const std::string ext = name.extension().string();
+  return ext == ".yaml" || ext == ".yml";
 }
+
+// A file the batch treats as an order, or an entry of DIR it cannot treat as one (a directory
+// named *.yaml, a symbolic link loop, an unreadable directory): a row of its own, never skipped.
+struct Entry {
+  fs::path relative;                   ///< to DIR
+  std::optional<std::string> problem;  ///< why it cannot be read as an order
+};
+
+// Walks DIR with symbolic links followed, never throwing: a directory that leads back to one
+// of its ancestors (a loop) is reported and not entered, as is every entry that cannot be
+// examined or read. Entries are sorted by their relative paths.
+class Discovery {
+ public:
+  explicit Discovery(fs::path root) : root_(std::move(root)) {}
+
+  std::vector<Entry> run() {
+    walk({});
+    std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+      return a.relative.generic_string() < b.relative.generic_string();
+    });
+    return std::move(entries_);
+  }
+
+ private:
+  struct Identity {
+    dev_t device;
+    ino_t inode;
+    fs::path relative;
+  };
+
+  fs::path absolute(const fs::path& relative) const { return relative.empty() ? root_ : root_ / relative; }
+
+  void problem(const fs::path& relative, std::string why) { entries_.push_back({relative, std::move(why)}); }
+
+  void walk(const fs::path& relative) {
+    struct stat info {};
+    if (::stat(absolute(relative).c_str(), &info) != 0) {
+      problem(relative, std::string("cannot read directory: ") + std::strerror(errno));
+      return;
+    }
+    ancestors_.push_back({info.st_dev, info.st_ino, relative});
+    std::error_code ec;
+    fs::directory_iterator it(absolute(relative), ec);
+    if (ec) {
+      if (relative.empty()) {
+        throw InputError({root_.string()}, "DIR", "cannot read the directory: " + ec.message());
+      }
+      problem(relative, "cannot read directory: " + ec.message());
+    }
+    std::vector<fs::path> names;
+    for (fs::directory_iterator end; !ec && it != end; it.increment(ec)) names.push_back(it->path().filename());
+    if (ec && !names.empty()) problem(relative, "cannot read the whole directory: " + ec.message());
+    std::sort(names.begin(), names.end());
+    for (const fs::path& name : names) {
+      if (name.string().starts_with('.')) continue;
+      visit(relative / name, name);
+    }
+    ancestors_.pop_back();
+  }
+
+  void visit(const fs::path& relative, const fs::path& name) {
+    struct stat info {};
+    if (::stat(absolute(relative).c_str(), &info) != 0) {
+      const int error = errno;
+      // A dangling link is an entry that is not there, unless its name says it was an order.
+      if (error == ENOENT && !yaml_name(name)) return;
+      problem(relative, error == ELOOP    ? std::string("symbolic link loop")
+                        : error == ENOENT ? std::string("broken symbolic link")
+                                          : std::string("cannot examine: ") + std::strerror(error));
+      return;
+    }
+    if (S_ISDIR(info.st_mode)) {
+      if (skipped_directory(name)) return;
+      if (yaml_name(name)) problem(relative, "is a directory, not an order file");
+      for (const Identity& ancestor : ancestors_) {
+        if (ancestor.device == info.st_dev && ancestor.inode == info.st_ino) {
+          problem(relative, "directory loop: this is " +
+                                (ancestor.relative.empty() ? std::string("DIR itself")
+                                                           : "'" + ancestor.relative.generic_string() + "'") +
+                                ", which contains it (a symbolic link back up the tree); not entered");
+          return;
+        }
+      }
+      walk(relative);
+    } else if (yaml_name(name)) {
+      if (S_ISREG(info.st_mode)) entries_.push_back({relative, std::nullopt});
+      else problem(relative, "not a regular file, expected an order file");
+    }
+  }
+
+  fs::path root_;
+  std::vector<Entry> entries_;
+  std::vector<Identity> ancestors_;
+};
 
 std::pair<int, int> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -148,6 +249,53 @@ std::string format_seconds(double seconds) {
   else std::snprintf(text, sizeof text, "%dm%02ds", static_cast<int>(seconds) / 60, static_cast<int>(seconds) % 60);
   return text;
 }
+
+// SIGINT and SIGTERM: the first asks the batch to stop, with a note on stderr; no order starts
+// after it and each running one is abandoned at its next evaluation batch, then the summary of
+// what was done is written. A second signal ends the process at once, as the default action
+// would (results are written atomically and the cache is transactional, so nothing is torn).
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "read and written in a signal handler");
+
+extern "C" void request_stop(int signal_number) {
+  if (stop_signal.exchange(signal_number) != 0) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+    return;
+  }
+  static const char note[] =
+      "\npipegrasp: batch: stopping: no new order starts, running ones are abandoned, then the summary is "
+      "written (signal again to stop at once)\n";
+  (void)!::write(2, note, sizeof note - 1);
+}
+
+const char* signal_name(int signal_number) { return signal_number == SIGINT ? "SIGINT" : "SIGTERM"; }
+
+// Installs request_stop for SIGINT and SIGTERM for the batch's lifetime.
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopOnSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// Thrown from the progress callback to abandon a running order; deliberately not a
+// std::exception, so that nothing on the way mistakes it for a failure.
+struct Abandoned {};
 
 // Progress on stderr: a live bar redrawn in place on a terminal, else one line per order.
 class Progress {
@@ -301,32 +449,41 @@ void fill_from_result(Row& row, const nlohmann::ordered_json& doc) {
 struct Batch {
   const BatchOptions& options;
   fs::path dir, out;
-  std::vector<fs::path> files;          ///< this shard's orders, relative to dir
-  std::vector<std::string> duplicate_of;  ///< parallel to files: the earlier file with its id
+  std::vector<Entry> entries;             ///< this shard's orders
+  std::vector<std::string> duplicate_of;  ///< parallel to entries: the earlier file with its id
   cache::MemoStore* store;
   int threads_per_order;
   Progress* progress;
 
   Row process(std::size_t slot) {
     const auto started = Clock::now();
+    const Entry& entry = entries[slot];
     Row row;
-    row.file = files[slot].generic_string();
+    row.file = printable(entry.relative.generic_string());
+    const fs::path path = dir / entry.relative;
+    if (const int signal_number = stop_signal.load()) {
+      row.status = "stopped";
+      row.error = std::string("not run: the batch was stopped by ") + signal_name(signal_number);
+      return row;
+    }
     progress->begin(slot, row.file);
-    const fs::path path = dir / files[slot];
     try {
-      if (!duplicate_of[slot].empty()) {
-        throw InputError({path.string()}, "id", "is already the id of " + duplicate_of[slot] + " in this batch");
-      }
+      if (entry.problem) throw InputError::about_file(path.string(), *entry.problem);
+      if (!duplicate_of[slot].empty()) throw duplicate_id(path, duplicate_of[slot]);
       const OrderContext context = load_order_context(path, options.root);
       row.id = context.order.id;
       OrderRunSettings settings;
       settings.optimiser = context.order.optimiser;
       settings.threads = threads_per_order;
       settings.store = store;
-      settings.progress = [this, slot](std::uint64_t n) { progress->evaluations(slot, n); };
+      settings.progress = [this, slot](std::uint64_t n) {
+        if (stop_signal.load() != 0) throw Abandoned{};
+        progress->evaluations(slot, n);
+      };
       const std::string key = context_key(context.order, *context.robot, *context.cell, false);
       row.input_hash = input_hash(path, key, settings.optimiser);
       const fs::path result_file = out / context.order.id / "result.json";
+      remove_stale_temporaries(result_file.parent_path());
       if (fs::exists(result_file)) {
         try {
           const auto old = nlohmann::ordered_json::parse(read_bytes(result_file));
@@ -343,62 +500,98 @@ struct Batch {
         outcome.run.seconds = std::chrono::duration<double>(Clock::now() - started).count();
         auto doc = result_json(*context.problem, outcome.best, outcome.report, outcome.run);
         doc["input_hash"] = *row.input_hash;
-        // result.json is written last: it marks the order done for a resumed batch.
-        write_order_outputs(*context.problem, outcome.best, outcome.report, doc, result_file.parent_path());
-        write_file_atomically(result_file, doc.dump(2) + "\n");
+        // result.json goes last and the old one first: it marks the order done for a resumed
+        // batch, and it is never beside programs of another run.
+        publish_order_outputs(result_file, doc.dump(2) + "\n", [&] {
+          write_order_outputs(*context.problem, outcome.best, outcome.report, doc, result_file.parent_path());
+        });
         fill_from_result(row, doc);
       }
+    } catch (const Abandoned&) {
+      Row abandoned;
+      abandoned.file = row.file;
+      abandoned.id = row.id;
+      row = abandoned;
+      row.status = "stopped";
+      row.error = std::string("abandoned: the batch was stopped by ") + signal_name(stop_signal.load());
     } catch (const InputError& e) {
       row.status = "invalid";
       row.error = e.what();
     } catch (const std::exception& e) {
       row.status = "error";
-      row.error = std::string("internal error: ") + e.what();
+      row.error = printable(std::string("internal error: ") + e.what());
     }
     row.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     progress->end(slot, row);
     return row;
+  }
+
+  // The order's `id` field, reported where it is written.
+  static InputError duplicate_id(const fs::path& path, const std::string& first) {
+    SourceLocation where{path.string()};
+    std::string id;
+    try {
+      const Document doc = Document::load(path, "order");
+      where = root_field(doc)["id"].location();
+      id = "'" + root_field(doc)["id"].as_string() + "' ";
+    } catch (const InputError&) {
+    }
+    return InputError(where, "id", id + "is already the id of " + first + " in this batch");
   }
 };
 
 int run_batch(const BatchOptions& options) {
   const auto started = Clock::now();
   const fs::path dir = options.dir;
-  if (!fs::is_directory(dir)) throw InputError({options.dir}, "DIR", "is not a directory");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError({options.dir}, "DIR", "is not a directory");
   if (options.out.empty()) throw InputError({"<command line>"}, "--out", "an output directory is required");
   if (options.jobs < 1) throw InputError({"<command line>"}, "--jobs", "must be at least 1");
   const auto [shard_k, shard_n] = parse_shard(options.shard);
+  // Before any work: a bad --out is bad input now, not an internal error per order at the end.
+  const fs::path out = options.out;
+  check_output_directory(out, "--out");
+  StopOnSignals stop_on_signals;
+  remove_stale_temporaries(out);
+  // A summary exists only for a batch that ended: the last one's goes now, so that a batch
+  // killed on the way leaves none rather than one that disagrees with the results.
+  for (const char* name : {"summary.json", "summary.md", "summary.html"}) {
+    fs::remove(out / name, ec);
+    if (ec) throw std::runtime_error("cannot remove the old " + (out / name).string() + ": " + ec.message());
+  }
 
-  const std::vector<fs::path> all = discover(dir);
-  // Duplicate ids are decided over the whole batch, not the shard, so every shard agrees.
+  const std::vector<Entry> all = Discovery(dir).run();
+  // Duplicate ids are decided over the whole batch, not the shard, so every shard agrees. Each
+  // order is read within the read limits (core/document.hpp), so no file can stall this scan.
   std::map<std::string, std::string> first_with_id;
   std::vector<std::string> duplicate_of_all(all.size());
-  for (std::size_t i = 0; i < all.size(); ++i) {
+  for (std::size_t i = 0; i < all.size() && stop_signal.load() == 0; ++i) {
+    if (all[i].problem) continue;
     try {
-      const std::string id = parse::load_order(dir / all[i], options.root).id;
-      const auto [it, inserted] = first_with_id.emplace(id, all[i].generic_string());
+      const std::string id = parse::load_order(dir / all[i].relative, options.root).id;
+      const auto [it, inserted] = first_with_id.emplace(id, printable(all[i].relative.generic_string()));
       if (!inserted) duplicate_of_all[i] = it->second;
     } catch (const std::exception&) {
       // Reported when the order itself is processed.
     }
   }
-  Batch batch{options, dir, options.out, {}, {}, nullptr, 1, nullptr};
+  Batch batch{options, dir, out, {}, {}, nullptr, 1, nullptr};
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (static_cast<int>(i % static_cast<std::size_t>(shard_n)) != shard_k - 1) continue;
-    batch.files.push_back(all[i]);
+    batch.entries.push_back(all[i]);
     batch.duplicate_of.push_back(duplicate_of_all[i]);
   }
 
   const int threads = options.threads > 0 ? options.threads
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, batch.files.size()))));
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, batch.entries.size()))));
   batch.threads_per_order = std::max(1, threads / jobs);
   cache::MemoStore store = open_cache(options.cache);
   batch.store = &store;
-  Progress progress(batch.files.size());
+  Progress progress(batch.entries.size());
   batch.progress = &progress;
 
-  std::vector<Row> rows(batch.files.size());
+  std::vector<Row> rows(batch.entries.size());
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t slot; (slot = next.fetch_add(1)) < rows.size();) rows[slot] = batch.process(slot);
@@ -408,24 +601,38 @@ int run_batch(const BatchOptions& options) {
   worker();
   for (auto& t : pool) t.join();
   progress.finish();
-  store.flush();
+  try {
+    store.flush();
+  } catch (const cache::CacheError& e) {
+    // The results are complete without the cache; losing its last records costs only time.
+    std::cerr << "pipegrasp: warning: cache write failed, records not stored: " << e.what() << '\n';
+  }
 
-  std::map<std::string, int> counts{{"ok", 0}, {"infeasible", 0}, {"invalid", 0}, {"error", 0}};
+  std::map<std::string, int> counts{{"ok", 0}, {"infeasible", 0}, {"invalid", 0}, {"error", 0}, {"stopped", 0}};
   int skipped = 0;
   for (const Row& r : rows) {
     ++counts[r.status];
     skipped += r.skipped ? 1 : 0;
   }
-  const int status = counts["error"] > 0 ? 1 : counts["invalid"] > 0 ? 2 : 0;
-  const char* outcome = status == 1   ? "some orders failed with an internal error"
-                        : status == 2 ? "some orders were invalid; every valid order succeeded"
-                                      : "every order succeeded";
+  const int stopped_by = stop_signal.load();
+  const int status = stopped_by != 0            ? 128 + stopped_by
+                     : counts["error"] > 0     ? 1
+                     : counts["invalid"] > 0   ? 2
+                                               : 0;
+  const std::string outcome =
+      stopped_by != 0 ? std::string("stopped by ") + signal_name(stopped_by) + " after " +
+                            std::to_string(rows.size() - static_cast<std::size_t>(counts["stopped"])) + " of " +
+                            std::to_string(rows.size()) + " orders; run the batch again to finish it"
+      : status == 1 ? "some orders failed with an internal error"
+      : status == 2 ? "some orders were invalid; every valid order succeeded"
+                    : "every order succeeded";
   nlohmann::ordered_json summary;
-  summary["dir"] = options.dir;
+  summary["dir"] = printable(options.dir);
   summary["shard"] = std::to_string(shard_k) + "/" + std::to_string(shard_n);
   summary["orders"] = rows.size();
-  summary["counts"] = {{"ok", counts["ok"]}, {"infeasible", counts["infeasible"]},
-                       {"invalid", counts["invalid"]}, {"error", counts["error"]}, {"skipped", skipped}};
+  summary["counts"] = {{"ok", counts["ok"]},         {"infeasible", counts["infeasible"]},
+                       {"invalid", counts["invalid"]}, {"error", counts["error"]},
+                       {"stopped", counts["stopped"]}, {"skipped", skipped}};
   summary["exit_status"] = status;
   summary["outcome"] = outcome;
   summary["evaluator_version"] = evaluate::kEvaluatorVersion;
@@ -433,13 +640,14 @@ int run_batch(const BatchOptions& options) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const Row& r : rows) list.push_back(row_json(r));
   summary["rows"] = std::move(list);
-  const fs::path out = options.out;
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   write_file_atomically(out / "summary.md", summary_markdown(rows, summary));
   write_file_atomically(out / "summary.html", summary_html(rows, summary, out));
-  std::cout << (out / "summary.json").string() << ": " << rows.size() << " orders, " << counts["ok"] << " ok, "
-            << counts["infeasible"] << " infeasible, " << counts["invalid"] << " invalid, " << counts["error"]
-            << " error, " << skipped << " skipped as unchanged; " << outcome << '\n';
+  std::cout << printable((out / "summary.json").string()) << ": " << rows.size() << " orders, " << counts["ok"]
+            << " ok, " << counts["infeasible"] << " infeasible, " << counts["invalid"] << " invalid, "
+            << counts["error"] << " error, ";
+  if (counts["stopped"] > 0) std::cout << counts["stopped"] << " stopped, ";
+  std::cout << skipped << " skipped as unchanged; " << outcome << '\n';
   return status;
 }
 

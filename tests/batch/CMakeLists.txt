@@ -4,6 +4,10 @@ if(TARGET pipegrasp)
   pipegrasp_add_test(batch_tests SOURCES batch_test.cpp LIBS pipegrasp_cache pipegrasp_core
                      nlohmann_json::nlohmann_json)
   add_dependencies(batch_tests pipegrasp)
+  # Hostile input and faults: full disks (a tmpfs in a private mount namespace), bad --out,
+  # kill -9 at every rename (strace), signals, directory loops.
+  pipegrasp_add_test(batch_fault_tests SOURCES faults_test.cpp LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(batch_fault_tests pipegrasp)
   # The context key itself, with an injected evaluator version: compiled from pipeline/.
   pipegrasp_add_test(cache_key_tests
     SOURCES cache_key_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp
