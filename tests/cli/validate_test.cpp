@@ -97,7 +97,7 @@ TEST_F(Validate, AcceptsTheShippedOrders) {
 
 TEST_F(Validate, MissingRequiredField) {
   EXPECT_HAS(refused(edited("cell: cells/fiab.yaml\n", "")),
-             "jobs/order.yaml:4:1: missing required field 'cell'");
+             "jobs/order.yaml:4:1: (file): missing required field 'cell'");
 }
 
 TEST_F(Validate, WrongType) {
@@ -182,12 +182,12 @@ TEST_F(Validate, UnsafeOrderId) {
 }
 
 TEST_F(Validate, EmptyGarbageAndSyntax) {
-  EXPECT_HAS(refused(""), "jobs/order.yaml: empty file: expected a YAML mapping");
+  EXPECT_HAS(refused(""), "jobs/order.yaml:1:1: (file): empty file: expected a YAML mapping");
   std::string garbage;
   for (int i = 0; i < 4096; ++i) garbage += static_cast<char>((i * 7919 + 13) % 256);
-  EXPECT_HAS(refused(garbage), "jobs/order.yaml: not a UTF-8 text file (binary data at byte");
+  EXPECT_HAS(refused(garbage), "jobs/order.yaml:1:1: (file): not a UTF-8 text file (binary data at byte");
   EXPECT_HAS(refused(edited("grid: {len_step_mm: 1, phi_step_deg: 1}", "grid: {len_step_mm: 1, phi_step_deg: 1")),
-             "YAML syntax error");
+             "grid: YAML syntax error");
 }
 
 TEST_F(Validate, DeepNesting) {
@@ -210,16 +210,85 @@ TEST_F(Validate, AbsurdSizesAreRefusedByTheStatedLimit) {
 TEST_F(Validate, FileErrors) {
   const RunResult missing = run("validate jobs/none.yaml");
   EXPECT_EQ(missing.status, 2);
-  EXPECT_EQ(missing.err, "jobs/none.yaml: file not found\n");
+  EXPECT_EQ(missing.err, "jobs/none.yaml:1:1: (file): file not found\n");
   const RunResult dir = run("validate jobs");
   EXPECT_EQ(dir.status, 2);
-  EXPECT_EQ(dir.err, "jobs: not a regular file\n");
+  EXPECT_EQ(dir.err, "jobs:1:1: (file): is a directory, expected a YAML file\n");
   const RunResult usage = run("validate");
   EXPECT_EQ(usage.status, 2);
   EXPECT_HAS(usage.err, "ORDER is required");
   const RunResult help = run("validate --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_HAS(help.out, "validate");
+}
+
+// Every message has the one form FILE:LINE:COL: field.path: what was expected.
+const std::regex kMessageForm(R"(^[^\n]+:[0-9]+:[0-9]+: [^ \n]+: [^\n]+\n$)");
+
+TEST_F(Validate, OneByteFilesAreRefusedAtOnce) {
+  // yaml-cpp 0.7.0's LoadAll never returns on these; validate must answer within its timeout.
+  for (const char* text : {",", "]", "}", "--- ,", "id: x\n---\n,\n"}) {
+    const std::string message = refused(text);
+    EXPECT_HAS(message, "YAML syntax error: ");
+    EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
+  }
+}
+
+TEST_F(Validate, FileLevelProblemsAreInTheOneForm) {
+  for (const std::string& text : {std::string(), std::string("# nothing\n"), std::string("- 1\n"),
+                                  std::string("just a string\n"), std::string("id: a\n---\nid: b\n"),
+                                  std::string("\xff\xfe\x00")}) {
+    const std::string message = refused(text);
+    EXPECT_HAS(message, "jobs/order.yaml:1:1: (file): ");
+    EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
+  }
+  fs::create_directories(jobs_ / "dir.yaml");
+  const RunResult dir = run("validate jobs/dir.yaml");
+  EXPECT_EQ(dir.status, 2);
+  EXPECT_EQ(dir.err, "jobs/dir.yaml:1:1: (file): is a directory, expected a YAML file\n");
+}
+
+TEST_F(Validate, DuplicateKeysAreRefusedAtTheSecond) {
+  EXPECT_HAS(refused(edited("id: pipe1-fiab\n", "id: pipe1-fiab\nid: other\n")),
+             "id: duplicate key 'id': it is already given at line");
+  EXPECT_HAS(refused(edited("safety_distance_mm: 10", "safety_distance_mm: 10, safety_distance_mm: 0")),
+             "collision.safety_distance_mm: duplicate key 'safety_distance_mm'");
+}
+
+TEST_F(Validate, ControlCharactersAreRefusedOrEscaped) {
+  // A NUL inside a path string would otherwise cut the path at the NUL.
+  std::string message = refused(edited("robot: robots/abb_irb2400_10.yaml", "robot: \"robots/abb_irb2400_10.yaml\\0x\""));
+  EXPECT_HAS(message, "robot: expected text without control characters, got U+0000 after 'robots/abb_irb2400_10.yaml'");
+  // A line break in an id is shown escaped: the message stays one line.
+  message = refused(edited("id: pipe1-fiab", "id: \"pipe1\\nfiab\""));
+  EXPECT_HAS(message, "id: expected a safe file name");
+  EXPECT_HAS(message, "pipe1\\nfiab");
+  EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
+}
+
+TEST_F(Validate, AReferenceToTheWrongKindOfFileIsReportedAtTheReference) {
+  const std::string message = refused(edited("robot: robots/abb_irb2400_10.yaml", "robot: robots/urdf/abb_irb2400.urdf"));
+  EXPECT_HAS(message, "jobs/order.yaml:6:8: robot: expected a robot file, but 'robots/urdf/abb_irb2400.urdf' is not one: ");
+  EXPECT_HAS(message, "abb_irb2400.urdf:");
+  EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
+  EXPECT_HAS(refused(edited("cell: cells/fiab.yaml", "cell: robots/urdf/abb_irb2400.urdf")),
+             "cell: expected a cell file, but 'robots/urdf/abb_irb2400.urdf' is not one: ");
+}
+
+TEST_F(Validate, AnUnknownNameInAllowedCollisionsHasItsPosition) {
+  std::string cell = read_file(jobs_ / "cells" / "fiab.yaml");
+  const auto at = cell.find("allowed_collisions:");
+  ASSERT_NE(at, std::string::npos);
+  const auto entry = cell.find("- [", at);
+  ASSERT_NE(entry, std::string::npos);
+  const auto comma = cell.find(',', entry);
+  cell.replace(comma, 1, "_typo,");
+  std::ofstream(jobs_ / "cells" / "fiab.yaml", std::ios::binary) << cell;
+  const std::string message = refused(base_);
+  EXPECT_HAS(message, "jobs/cells/fiab.yaml:");
+  EXPECT_HAS(message, ": allowed_collisions[0][0]: '");
+  EXPECT_HAS(message, "_typo' is neither an obstacle");
+  EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
 }
 
 }  // namespace
