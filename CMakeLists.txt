@@ -12,6 +12,15 @@ endif()
 option(PIPEGRASP_WERROR "Treat compiler warnings as errors" ON)
 option(PIPEGRASP_BUILD_TESTS "Build the test suite" ON)
 option(PIPEGRASP_BUILD_BENCH "Build the micro-benchmarks" ON)
+option(PIPEGRASP_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; see tests/fuzz/)" OFF)
+# Sanitizers for every target, as for -fsanitize=: "address,undefined" for the test suite
+# (scripts/sanitize.sh), "fuzzer-no-link,address,undefined" for the fuzzing build. Empty: none.
+set(PIPEGRASP_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), e.g. address,undefined")
+if(PIPEGRASP_SANITIZE)
+  # Every finding stops the program (UBSan would print and go on), so a test cannot pass over one.
+  add_compile_options(-fsanitize=${PIPEGRASP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${PIPEGRASP_SANITIZE})
+endif()
 
 # Every third-party dependency is a Debian package; nothing is fetched at build time.
 find_package(PkgConfig REQUIRED)
@@ -23,11 +32,17 @@ find_package(Threads REQUIRED)
 
 add_library(pipegrasp_warnings INTERFACE)
 target_compile_options(pipegrasp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Wold-style-cast -Wimplicit-fallthrough
-                       # GCC 12 reports std::string concatenation falsely (GCC bug 105329).
-                       -Wno-restrict)
+                       -Wnon-virtual-dtor -Wold-style-cast -Wimplicit-fallthrough)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports std::string concatenation falsely (GCC bug 105329).
+  target_compile_options(pipegrasp_warnings INTERFACE -Wno-restrict)
+endif()
 if(PIPEGRASP_WERROR)
   target_compile_options(pipegrasp_warnings INTERFACE -Werror)
+endif()
+if(PIPEGRASP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 under -fsanitize reports a maybe-uninitialized value inside <regex> that is not.
+  target_compile_options(pipegrasp_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 # stages/ is the include root of every stage library (#include "frame/pipe_frame.hpp").
@@ -43,4 +58,7 @@ if(PIPEGRASP_BUILD_TESTS)
 endif()
 if(PIPEGRASP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+if(PIPEGRASP_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz/harness)
 endif()
