@@ -12,7 +12,7 @@ function(pipegrasp_add_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir core frame parse schema kinematics collision fea evaluate optimise export cache cli batch)
+foreach(dir core frame parse schema kinematics collision fea evaluate optimise export cache cli batch fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
