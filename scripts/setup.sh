@@ -10,6 +10,9 @@ packages=(
   libcli11-dev libspdlog-dev nlohmann-json3-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-jsonschema python3-yaml
+  # The fault tests (strace: kill -9 at a chosen system call) and the fuzzing test (clang with
+  # its libFuzzer and sanitizer runtimes).
+  strace clang libclang-rt-14-dev
 )
 
 missing=()
