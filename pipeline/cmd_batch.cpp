@@ -179,7 +179,6 @@ class Discovery {
     }
     if (S_ISDIR(info.st_mode)) {
       if (skipped_directory(name)) return;
-      if (yaml_name(name)) problem(relative, "is a directory, not an order file");
       for (const Identity& ancestor : ancestors_) {
         if (ancestor.device == info.st_dev && ancestor.inode == info.st_ino) {
           problem(relative, "directory loop: this is " +
@@ -189,6 +188,7 @@ class Discovery {
           return;
         }
       }
+      if (yaml_name(name)) problem(relative, "is a directory, not an order file");
       walk(relative);
     } else if (yaml_name(name)) {
       if (S_ISREG(info.st_mode)) entries_.push_back({relative, std::nullopt});
