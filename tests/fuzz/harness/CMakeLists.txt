@@ -9,4 +9,9 @@ foreach(loader order robot cell)
 endforeach()
 target_link_libraries(fuzz_order PRIVATE pipegrasp_parse)
 target_link_libraries(fuzz_robot PRIVATE pipegrasp_kinematics)
-target_link_libraries(fuzz_cell PRIVATE pipegrasp_collision)
+# The cell loader alone: the collision model (most of pipegrasp_collision's compile time) is not
+# what reads the file.
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+target_sources(fuzz_cell PRIVATE ${PROJECT_SOURCE_DIR}/stages/collision/cell.cpp)
+target_link_libraries(fuzz_cell PRIVATE pipegrasp_frame pipegrasp_core fcl assimp::assimp)
