@@ -68,7 +68,8 @@ class Batch : public ::testing::Test {
   }
 
   int pipegrasp(const std::string& args, const std::string& tag = "cmd") {
-    const std::string command = "cd '" + work_.string() + "' && timeout 120 '" + PIPEGRASP_BINARY_DIR +
+    const std::string command = "cd '" + work_.string() + "' && timeout " +
+                                std::to_string(pipegrasp::cli_test::scaled_timeout(120)) + " '" + PIPEGRASP_BINARY_DIR +
                                 "/pipegrasp' " + args + " >'" + tag + ".stdout' 2>'" + tag + ".stderr'";
     const int raw = std::system(command.c_str());
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

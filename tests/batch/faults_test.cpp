@@ -100,7 +100,15 @@ class Faults : public ::testing::Test {
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   }
   int pipegrasp(const std::string& args, const std::string& tag = "cmd") {
-    return shell("timeout 120 " + binary() + " " + args, tag);
+    return shell(timeout() + binary() + " " + args, tag);
+  }
+  static std::string timeout() {
+    return "timeout " + std::to_string(pipegrasp::cli_test::scaled_timeout(120)) + " ";
+  }
+  // strace'd commands: LeakSanitizer cannot run under ptrace, so a sanitizer build's leak check
+  // is off for them (harmless elsewhere).
+  static std::string strace() {
+    return "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" strace -f -o /dev/null ";
   }
   std::string stderr_of(const std::string& tag = "cmd") { return read_file(work_ / (tag + ".stderr")); }
   json load(const fs::path& relative) { return json::parse(read_file(work_ / relative)); }
@@ -204,7 +212,7 @@ TEST_F(Faults, AnUnreadableDirectoryIsARow) {
   fs::create_directories(work_ / "jobs/u/locked");
   write(work_ / "jobs/u/locked/hidden-order.yaml", base_);
   fs::permissions(work_ / "jobs/u/locked", fs::perms::none);
-  ASSERT_EQ(shell(prefix + "timeout 120 " + binary() + " batch jobs/u --out out --cache off"), 2) << stderr_of();
+  ASSERT_EQ(shell(prefix + timeout() + binary() + " batch jobs/u --out out --cache off"), 2) << stderr_of();
   const json summary = load("out/summary.json");
   ASSERT_EQ(summary["rows"].size(), 2u) << summary.dump(2);
   EXPECT_EQ(summary["rows"][0]["status"], "ok");
@@ -233,9 +241,9 @@ TEST_F(Faults, AnOutWithoutPermissionIsBadInputBeforeAnyWork) {
   order("o", "p");
   fs::create_directories(work_ / "closed");
   fs::permissions(work_ / "closed", fs::perms::owner_read | fs::perms::owner_exec);
-  ASSERT_EQ(shell(prefix + "timeout 120 " + binary() + " batch jobs/o --out closed --cache off"), 2) << stderr_of();
+  ASSERT_EQ(shell(prefix + timeout() + binary() + " batch jobs/o --out closed --cache off"), 2) << stderr_of();
   EXPECT_EQ(stderr_of(), "closed:1:1: --out: cannot write in the output directory: Permission denied\n");
-  ASSERT_EQ(shell(prefix + "timeout 120 " + binary() + " batch jobs/o --out closed/sub --cache off"), 2) << stderr_of();
+  ASSERT_EQ(shell(prefix + timeout() + binary() + " batch jobs/o --out closed/sub --cache off"), 2) << stderr_of();
   EXPECT_EQ(stderr_of(), "closed/sub:1:1: --out: cannot create the output directory: Permission denied\n");
   EXPECT_TRUE(fs::is_empty(work_ / "closed"));
 }
@@ -244,7 +252,7 @@ TEST_F(Faults, AReadOnlyOrFullOutIsBadInputBeforeAnyWork) {
   std::string why;
   if (!can_mount(why)) GTEST_SKIP() << why;
   order("o", "p");
-  const std::string batch = "timeout 120 " + binary() + " batch jobs/o --cache off --out ";
+  const std::string batch = timeout() + binary() + " batch jobs/o --cache off --out ";
   ASSERT_EQ(with_tmpfs("ro", "ro,size=1m", "", batch + "ro/out"), 2) << stderr_of();
   EXPECT_EQ(stderr_of(), "ro/out:1:1: --out: cannot create the output directory: Read-only file system\n");
   ASSERT_EQ(with_tmpfs("ro", "ro,size=1m", "", batch + "ro"), 2) << stderr_of();
@@ -253,7 +261,7 @@ TEST_F(Faults, AReadOnlyOrFullOutIsBadInputBeforeAnyWork) {
       << stderr_of();
   EXPECT_EQ(stderr_of(), "full:1:1: --out: the output directory's file system is full (No space left on device)\n");
   ASSERT_EQ(with_tmpfs("full", "size=256k", "cat /dev/zero >full/filler 2>/dev/null || true",
-                       "timeout 120 " + binary() + " run jobs/o/p.yaml --cache off --out full"),
+                       timeout() + binary() + " run jobs/o/p.yaml --cache off --out full"),
             2)
       << stderr_of();
   EXPECT_HAS(stderr_of(), "--out: the output directory's file system is full");
@@ -269,7 +277,7 @@ TEST_F(Faults, AFullDiskUnderTheCacheIsAWarning) {
   const json reference = without_volatile(load("reference/summary.json"));
   // Room for the empty cache and its WAL index, not for the records of one order.
   ASSERT_EQ(with_tmpfs("cachefs", "size=160k", "",
-                       "timeout 120 " + binary() + " batch jobs/f --out filling --cache cachefs/c.sqlite"),
+                       timeout() + binary() + " batch jobs/f --out filling --cache cachefs/c.sqlite"),
             0)
       << stderr_of();
   EXPECT_HAS(stderr_of(), "pipegrasp: warning: cache write failed");
@@ -280,7 +288,7 @@ TEST_F(Faults, AFullDiskUnderTheCacheIsAWarning) {
   }
   // Full before the cache is even created.
   ASSERT_EQ(with_tmpfs("cachefs", "size=64k", "cat /dev/zero >cachefs/filler 2>/dev/null || true",
-                       "timeout 120 " + binary() + " batch jobs/f --out full --cache cachefs/c.sqlite"),
+                       timeout() + binary() + " batch jobs/f --out full --cache cachefs/c.sqlite"),
             0)
       << stderr_of();
   EXPECT_HAS(stderr_of(), "going on without the cache");
@@ -303,7 +311,7 @@ TEST_F(Faults, AKillAtAnyRenameLeavesNoResultBesideOtherPrograms) {
   for (int k = 1; k < 20; ++k) {
     const fs::path out = work_ / ("kill" + std::to_string(k));
     fs::copy(work_ / "old", out, fs::copy_options::recursive);
-    const int status = shell("strace -f -o /dev/null -e trace=rename -e inject=rename:signal=KILL:when=" +
+    const int status = shell(strace() + "-e trace=rename -e inject=rename:signal=KILL:when=" +
                              std::to_string(k) + " " + binary() + " batch jobs/k --cache c.sqlite --out " +
                              out.filename().string());
     if (status == 0) break;  // fewer renames than k: the run completed
@@ -351,7 +359,7 @@ TEST_F(Faults, ARerunRemovesTheTemporariesOfAKilledRun) {
   for (int k = 1; k <= 6; ++k) {
     const std::string out = "out" + std::to_string(k);
     // Killed at the k-th fdatasync: inside write_file_atomically, with its temporary written.
-    const int status = shell("strace -f -o /dev/null -e trace=fdatasync -e inject=fdatasync:signal=KILL:when=" +
+    const int status = shell(strace() + "-e trace=fdatasync -e inject=fdatasync:signal=KILL:when=" +
                              std::to_string(k) + " " + binary() + " batch jobs/t --cache off --out " + out);
     if (status == 0) break;
     left += !temporaries_below(work_ / out).empty();

@@ -38,10 +38,19 @@ inline std::string coarse_pipe1_order(int iterations = 4) {
   return order;
 }
 
+/// `seconds` times PIPEGRASP_TEST_TIME_SCALE when that is set to a number above 1:
+/// scripts/sanitize.sh sets it, since code under sanitizers runs several times slower. The
+/// timeouts only keep a hang from stalling the suite; no test measures speed.
+inline int scaled_timeout(int seconds) {
+  const char* scale = std::getenv("PIPEGRASP_TEST_TIME_SCALE");
+  const double factor = scale ? std::atof(scale) : 1.0;
+  return factor > 1.0 ? static_cast<int>(seconds * factor) : seconds;
+}
+
 /// Runs `pipegrasp ARGS` in `dir` under `timeout`, stdout and stderr to dir/stdout.txt and
 /// dir/stderr.txt. Returns the exit status (-1 when killed).
 inline int run_pipegrasp(const fs::path& dir, const std::string& args, int timeout_s) {
-  const std::string command = "cd '" + dir.string() + "' && timeout " + std::to_string(timeout_s) + " '" +
+  const std::string command = "cd '" + dir.string() + "' && timeout " + std::to_string(scaled_timeout(timeout_s)) + " '" +
                               PIPEGRASP_BINARY_DIR + "/pipegrasp' " + args + " >'" +
                               (dir / "stdout.txt").string() + "' 2>'" + (dir / "stderr.txt").string() + "'";
   const int raw = std::system(command.c_str());
