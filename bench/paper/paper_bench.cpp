@@ -191,7 +191,7 @@ struct DirectEvaluator {
   }
 };
 
-// A fresh Problem for one run, so that its deformation memo starts empty (see bench_paper.hpp).
+// A fresh Problem for one run, so that its deformation memo starts empty (see protocol.hpp).
 std::unique_ptr<evaluate::Problem> fresh_problem(const PipeCase& pipe, std::atomic<double>& build_seconds) {
   const auto started = Clock::now();
   auto problem = std::make_unique<evaluate::Problem>(pipe.context.order, *pipe.context.robot, *pipe.context.cell);
