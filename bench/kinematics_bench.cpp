@@ -124,6 +124,7 @@ void BM_NumericIk(benchmark::State& state, const std::string& name) {
 
 #define PIPEGRASP_ROBOT_BENCH(fn)                                               \
   BENCHMARK_CAPTURE(fn, abb_irb2400_10, std::string("abb_irb2400_10"));         \
+  BENCHMARK_CAPTURE(fn, kuka_kr16_2, std::string("kuka_kr16_2"));               \
   BENCHMARK_CAPTURE(fn, kuka_kr6_r700_sixx, std::string("kuka_kr6_r700_sixx")); \
   BENCHMARK_CAPTURE(fn, ur10e, std::string("ur10e"))
 

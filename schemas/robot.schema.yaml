@@ -56,6 +56,35 @@ properties:
         minItems: 1
         maxItems: 64
         items: {$ref: "#/$defs/primitive"}
+  self_collision:
+    description: >-
+      the pairs of robot bodies never checked against each other, each with the reason it may be
+      left out. Without it, links whose moving joints are adjacent in the chain (the gripper
+      counts as part of the last link) and the links behind the three wrist joints are not
+      checked against each other.
+    type: object
+    additionalProperties: false
+    required: [disabled]
+    properties:
+      disabled:
+        type: array
+        maxItems: 1024
+        items:
+          type: object
+          additionalProperties: false
+          required: [links, reason]
+          properties:
+            links:
+              description: "two names: chain links, gripper parts, or 'gripper' for all of its parts"
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {$ref: "common.schema.yaml#/$defs/name"}
+            reason:
+              description: "why the pair cannot collide or need not be checked"
+              type: string
+              minLength: 1
+              maxLength: 1024
   ik:
     type: object
     additionalProperties: false

@@ -1,10 +1,10 @@
-# Pipe1 on the KUKA KR 6 R700 sixx instead of the ABB IRB 2400.
+# Pipe1 on the KUKA KR 16-2 instead of the ABB IRB 2400, with its approach and retreat checked.
 # Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4.
-# Carried from the fixture table to the brazing jig: lifted 260 mm, turned 90 deg about
-# the vertical, tilted 30 deg and moved 1.15 m along the container.
+# From the fixture table 1.35 m along the container and up to the jig: lifted 260 mm, turned
+# 90 deg about the vertical (45 along, 45 up), tilted 30 deg on the way up.
 id: pipe1-kuka
 description: "Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4."
-robot: ../robots/kuka_kr6_r700_sixx.yaml
+robot: ../robots/kuka_kr16_2.yaml
 cell: ../cells/fiab.yaml
 pipe:
   materials:
@@ -28,12 +28,13 @@ trajectory:
   - {position_mm: [1200, -650, 616], rpy_deg: [0, 0, 0]}
   - {position_mm: [1200, -650, 746], rpy_deg: [0, 0, 0]}
   - {position_mm: [1200, -650, 876], rpy_deg: [0, 0, 0]}
-  - {position_mm: [1392.857, -507.143, 874.571], rpy_deg: [0, 4.286, 12.857]}
-  - {position_mm: [1585.714, -364.286, 873.143], rpy_deg: [0, 8.571, 25.714]}
-  - {position_mm: [1778.571, -221.429, 871.714], rpy_deg: [0, 12.857, 38.571]}
-  - {position_mm: [1971.429, -78.571, 870.286], rpy_deg: [0, 17.143, 51.429]}
-  - {position_mm: [2164.286, 64.286, 868.857], rpy_deg: [0, 21.429, 64.286]}
-  - {position_mm: [2357.143, 207.143, 867.429], rpy_deg: [0, 25.714, 77.143]}
+  - {position_mm: [1450, -637.5, 876], rpy_deg: [0, 0, 11.25]}
+  - {position_mm: [1700, -625, 876], rpy_deg: [0, 0, 22.5]}
+  - {position_mm: [1950, -612.5, 876], rpy_deg: [0, 0, 33.75]}
+  - {position_mm: [2200, -600, 876], rpy_deg: [0, 0, 45]}
+  - {position_mm: [2287.5, -362.5, 873.5], rpy_deg: [0, 7.5, 56.25]}
+  - {position_mm: [2375, -125, 871], rpy_deg: [0, 15, 67.5]}
+  - {position_mm: [2462.5, 112.5, 868.5], rpy_deg: [0, 22.5, 78.75]}
   - {position_mm: [2550, 350, 866], rpy_deg: [0, 30, 90]}
   - {position_mm: [2550, 350, 716], rpy_deg: [0, 30, 90]}
 grid: {len_step_mm: 1, phi_step_deg: 1}

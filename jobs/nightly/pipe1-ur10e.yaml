@@ -1,4 +1,5 @@
-# Pipe1 on the UR10e instead of the ABB IRB 2400.
+# Pipe1 on the UR10e instead of the ABB IRB 2400. Its 1.3 m reach ends above the jig: the release
+# is 100 mm higher than the ABB's (set down 50 mm instead of 150 mm).
 # Paper Pipe1 (Fig. 2/5): six copper sections with a T-junction at N4.
 # Carried from the fixture table to the brazing jig: lifted 260 mm, turned 90 deg about
 # the vertical, tilted 30 deg and moved 1.15 m along the container.
@@ -35,7 +36,7 @@ trajectory:
   - {position_mm: [2164.286, 64.286, 868.857], rpy_deg: [0, 21.429, 64.286]}
   - {position_mm: [2357.143, 207.143, 867.429], rpy_deg: [0, 25.714, 77.143]}
   - {position_mm: [2550, 350, 866], rpy_deg: [0, 30, 90]}
-  - {position_mm: [2550, 350, 716], rpy_deg: [0, 30, 90]}
+  - {position_mm: [2550, 350, 816], rpy_deg: [0, 30, 90]}
 grid: {len_step_mm: 1, phi_step_deg: 1}
 objective:
   ahp: [[1, 6, 2], ["1/6", 1, "1/4"], ["1/2", 4, 1]]

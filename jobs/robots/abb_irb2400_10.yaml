@@ -21,6 +21,17 @@ gripper:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
     - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}
     - {name: finger_right, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, -17.5, 135], rpy_deg: [0, 0, 0]}}
+self_collision:
+  disabled:
+    - {links: [base_link, link_1], reason: "adjacent: the turret turns on the plinth's axis 1 bearing"}
+    - {links: [link_1, link_2], reason: "adjacent: the lower arm hangs in the shoulder's axis 2 bearing"}
+    - {links: [link_2, link_3], reason: "adjacent: the upper arm housing turns on the elbow's axis 3 bearing"}
+    - {links: [link_3, link_4], reason: "adjacent: the forearm tube turns about axis 4 inside the upper arm housing"}
+    - {links: [link_4, link_5], reason: "adjacent: the wrist's axis 5 fork"}
+    - {links: [link_5, link_6], reason: "adjacent: the flange turns about axis 6 in the wrist"}
+    - {links: [link_4, link_6], reason: "axis 5's +-120 deg keeps the flange, 85 mm out from axis 5, at least 50 mm from the forearm tube's end"}
+    - {links: [link_6, gripper], reason: "the gripper's adapter plate is bolted to the flange"}
+    - {links: [link_5, gripper], reason: "axis 6 only turns the gripper about its own axis, 85 mm out from axis 5 and 20 mm clear of the wrist's housing"}
 ik:
   model: opw
   opw: {a1_mm: 100, a2_mm: -135, b_mm: 0, c1_mm: 615, c2_mm: 705, c3_mm: 755, c4_mm: 85}

@@ -20,6 +20,16 @@ gripper:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
     - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}
     - {name: finger_right, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, -17.5, 135], rpy_deg: [0, 0, 0]}}
+self_collision:
+  disabled:
+    - {links: [base_link, link_1], reason: "adjacent: the column turns on the base's A1 bearing"}
+    - {links: [link_1, link_2], reason: "adjacent: the link arm hangs in the A2 housing"}
+    - {links: [link_2, link_3], reason: "adjacent: the arm housing turns in the A3 housing"}
+    - {links: [link_3, link_4], reason: "adjacent: the forearm turns about A4 inside the arm housing"}
+    - {links: [link_4, link_5], reason: "adjacent: the in-line wrist's A5 fork"}
+    - {links: [link_5, link_6], reason: "adjacent: the flange turns about A6 in the wrist"}
+    - {links: [link_6, gripper], reason: "the gripper's adapter plate is bolted to the flange"}
+    - {links: [link_5, gripper], reason: "A6 only turns the gripper about its own axis, 80 mm out from A5 and 35 mm clear of the wrist's housing"}
 ik:
   model: opw
   opw: {a1_mm: 25, a2_mm: -35, b_mm: 0, c1_mm: 400, c2_mm: 315, c3_mm: 365, c4_mm: 80}

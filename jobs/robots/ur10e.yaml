@@ -20,6 +20,17 @@ gripper:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
     - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}
     - {name: finger_right, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, -17.5, 135], rpy_deg: [0, 0, 0]}}
+self_collision:
+  disabled:
+    - {links: [base_link, shoulder_link], reason: "adjacent: the shoulder turns on the base's joint"}
+    - {links: [shoulder_link, upper_arm_link], reason: "adjacent: joined by the shoulder lift joint"}
+    - {links: [upper_arm_link, forearm_link], reason: "adjacent: joined by the elbow joint"}
+    - {links: [forearm_link, wrist_1_link], reason: "adjacent: joined by wrist 1"}
+    - {links: [wrist_1_link, wrist_2_link], reason: "adjacent: joined by wrist 2"}
+    - {links: [wrist_2_link, wrist_3_link], reason: "adjacent: joined by wrist 3"}
+    - {links: [wrist_1_link, wrist_3_link], reason: "wrist 2 turns wrist 3 about an axis 120 mm out from wrist 1's housing; the e-series wrists turn through full circles without meeting"}
+    - {links: [wrist_3_link, gripper], reason: "the gripper's adapter plate is bolted to the tool flange"}
+    - {links: [wrist_2_link, gripper], reason: "wrist 3 only turns the gripper about its own axis, 117 mm out from wrist 2's axis"}
 ik:
   model: ur
   ur: {d1_mm: 180.7, a2_mm: -612.7, a3_mm: -571.55, d4_mm: 174.15, d5_mm: 119.85, d6_mm: 116.55}

@@ -263,6 +263,23 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
           allowed_by_cell(impl->bodies[b].acm_name, obstacles[o].name) ? 1 : 0;
     }
   }
+  // A robot file's list is the whole rule; without one, the rule robot files had before.
+  const auto& disabled = robot.self_collision_disabled();
+  auto self_pair_disabled = [&](const Body& x, const Body& y) {
+    if (!disabled) {
+      if (std::abs(x.joint - y.joint) <= 1) return true;
+      // The links behind joints 4–6 meet at the spherical wrist: its joint limits keep them
+      // apart by design, and their primitives only approximate the real castings there.
+      return x.kind == BodyKind::link && y.kind == BodyKind::link && x.joint >= kFlangeJoint - 2 &&
+             y.joint >= kFlangeJoint - 2;
+    }
+    const auto names = [](const Body& body, const std::string& name) {
+      return body.acm_name == name || (name == "gripper" && body.kind == BodyKind::gripper);
+    };
+    return std::any_of(disabled->begin(), disabled->end(), [&](const kinematics::Robot::DisabledPair& p) {
+      return (names(x, p.first) && names(y, p.second)) || (names(x, p.second) && names(y, p.first));
+    });
+  };
   impl->fixture.assign(obstacles.size(), 0);
   for (int f : cell.fixture()) impl->fixture[static_cast<std::size_t>(f)] = 1;
 
@@ -272,13 +289,7 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
       const Body& y = impl->bodies[b];
       if (x.kind == BodyKind::pipe && y.kind == BodyKind::pipe) continue;  // one rigid part
       const bool robot_pair = x.kind != BodyKind::pipe && y.kind != BodyKind::pipe;
-      if (robot_pair && std::abs(x.joint - y.joint) <= 1) continue;
-      // The links behind joints 4–6 meet at the spherical wrist: its joint limits keep them
-      // apart by design, and their primitives only approximate the real castings there.
-      const bool wrist_links = x.kind == BodyKind::link && y.kind == BodyKind::link &&
-                               x.joint >= kFlangeJoint - 2 && y.joint >= kFlangeJoint - 2;
-      if (wrist_links) continue;
-      if (robot_pair && x.link == y.link) continue;
+      if (robot_pair && (x.link == y.link || self_pair_disabled(x, y))) continue;
       if (allowed_by_cell(x.acm_name, y.acm_name)) continue;
       impl->body_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
       impl->rigid_pair.push_back(x.joint == y.joint ? 1 : 0);

@@ -522,6 +522,25 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
     if (!(r.max_od_m >= r.min_od_m)) range["max"].fail("expected max >= min");
     robot.gripper_range_ = r;
   }
+  if (root.has("self_collision")) {
+    const Field disabled = root["self_collision"]["disabled"];
+    auto& pairs = robot.self_collision_disabled_.emplace();
+    for (std::size_t i = 0; i < disabled.size(); ++i) {
+      const Field links = disabled[i]["links"];
+      for (std::size_t k = 0; k < 2; ++k) {
+        const std::string name = links[k].as_string();
+        const auto named = [&](const auto& body) { return body.name == name; };
+        if (name != "gripper" && std::none_of(robot.gripper_.begin(), robot.gripper_.end(), named) &&
+            std::none_of(robot.links_.begin(), robot.links_.end(), named)) {
+          links[k].fail("'" + name + "' is neither a link of the chain " + base_name + " → " +
+                        tip_name + ", a gripper part nor 'gripper'");
+        }
+      }
+      if (links[0].as_string() == links[1].as_string())
+        links[1].fail("expected two different bodies; a body is never checked against itself");
+      pairs.push_back({links[0].as_string(), links[1].as_string(), disabled[i]["reason"].as_string()});
+    }
+  }
   robot.model_ = read_model(root["ik"]);
   robot.controller_ = read_controller(root["controller"]);
   robot.rebuild_fast_path();

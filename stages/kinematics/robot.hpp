@@ -75,6 +75,17 @@ class Robot {
     bool holds(double od_m) const noexcept { return od_m >= min_od_m && od_m <= max_od_m; }
   };
   const std::optional<PipeRange>& gripper_pipe_range() const noexcept { return gripper_range_; }
+  /// A pair of robot bodies never checked against each other, and why (robot file
+  /// self_collision.disabled). A name is a chain link, a gripper part, or "gripper" for all of
+  /// the gripper's parts.
+  struct DisabledPair {
+    std::string first, second, reason;
+  };
+  /// The robot file's disabled self-collision pairs; nothing when the file does not list them
+  /// (the collision model then applies its default rule, see collision_model.hpp).
+  const std::optional<std::vector<DisabledPair>>& self_collision_disabled() const noexcept {
+    return self_collision_disabled_;
+  }
 
   const Eigen::Isometry3d& world_T_mount() const noexcept { return world_T_mount_; }
   const Eigen::Isometry3d& mounting() const noexcept { return mounting_; }  ///< mount_T_base
@@ -133,6 +144,7 @@ class Robot {
   std::vector<Step> steps_;  ///< steps_[k] leads from links_[k] to links_[k + 1]
   std::vector<CollisionPrimitive> gripper_;
   std::optional<PipeRange> gripper_range_;
+  std::optional<std::vector<DisabledPair>> self_collision_disabled_;
   Eigen::Isometry3d world_T_mount_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d mounting_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_base_ = Eigen::Isometry3d::Identity();

@@ -53,7 +53,7 @@ TEST(kinematics, UrClosedFormRoundTrip) {
 }
 
 TEST(kinematics, GenericPoseOfOpwRobotsHasEightBranches) {
-  for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+  for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx"}) {
     const Robot& r = test::shipped(name);
     const AnalyticModel& m = r.analytic_model();
     // A pose in the middle of the workspace, wrist centre near the base so that both shoulder

@@ -55,7 +55,14 @@ INSTANTIATE_TEST_SUITE_P(
                  "joint_offsets_deg[2] should be -90, not 0"}},
         BadFile{"negative_range.yaml", {"negative_range.urdf:", "joint_3", "negative range"}},
         BadFile{"urdf_outside_root.yaml", {"urdf", "leaves the allowed directory"}},
-        BadFile{"bad_schema.yaml", {"bad_schema.yaml:", "gripper.collision[0]"}}),
+        BadFile{"bad_schema.yaml", {"bad_schema.yaml:", "gripper.collision[0]"}},
+        BadFile{"unknown_disabled_pair.yaml",
+                {"unknown_disabled_pair.yaml:", "self_collision.disabled[1].links[1]", "'link_9'",
+                 "neither a link of the chain", "gripper part"}},
+        BadFile{"disabled_pair_without_reason.yaml",
+                {"disabled_pair_without_reason.yaml:", "self_collision.disabled[0]", "reason"}},
+        BadFile{"disabled_pair_with_itself.yaml",
+                {"self_collision.disabled[0].links[1]", "two different bodies"}}),
     [](const ::testing::TestParamInfo<BadFile>& param_info) {
       std::string name = param_info.param.file;
       return name.substr(0, name.find('.'));

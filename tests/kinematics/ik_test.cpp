@@ -264,7 +264,7 @@ TEST_P(IkTest, NumericIkFailsWhenOnlyOutsideTheLimits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(kinematics, IkTest,
-                         ::testing::Values("abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"));
+                         ::testing::Values("abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e"));
 
 }  // namespace
 }  // namespace pipegrasp::kinematics

@@ -134,7 +134,7 @@ TEST_P(RobotTest, JacobianMatchesCentralDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(kinematics, RobotTest,
-                         ::testing::Values("abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"));
+                         ::testing::Values("abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e"));
 
 }  // namespace
 }  // namespace pipegrasp::kinematics

@@ -7,8 +7,11 @@
   c2 315, c3 365, c4 80 mm; joint 2 offset -90 deg; signs -1 1 1 -1 1 -1).
   Limits and speeds: KUKA data sheet KR 6 R700 sixx: A1 +-170 deg, A2 +45/-190, A3 +156/-120,
   A4 +-185, A5 +-120, A6 +-350 deg; 360, 300, 360, 381, 388, 615 deg/s.
-  Collision geometry: primitives sized from the data sheet's dimension drawings (base
-  208 x 208 mm footprint, arm sections about 100-120 mm).
+  Collision geometry: primitives sized from the data sheet's dimension drawings and kept to
+  each link's own casting, so that neighbours meet only at their joint: base 208 x 208 mm
+  footprint (260 x 240 mm with the connector box), link arm 120 x 110 mm ending in the A3
+  housing (110 mm across, a cylinder about A3 rather than a box reaching past it), forearm tube
+  90 mm across from the arm housing to the wrist fork, wrist 90 mm, flange 64 mm.
 -->
 <robot name="kuka_kr6_r700_sixx">
   <link name="base_link">
@@ -28,9 +31,13 @@
     </collision>
   </link>
   <link name="link_2">
-    <collision>
-      <origin xyz="0.1575 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.41 0.12 0.11"/></geometry>
+    <collision name="rocker">
+      <origin xyz="0.115 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.31 0.12 0.11"/></geometry>
+    </collision>
+    <collision name="elbow">
+      <origin xyz="0.315 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.12"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -41,8 +48,8 @@
   </link>
   <link name="link_4">
     <collision>
-      <origin xyz="0.20 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.045" length="0.28"/></geometry>
+      <origin xyz="0.18 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.045" length="0.18"/></geometry>
     </collision>
   </link>
   <link name="link_5">

@@ -1,0 +1,149 @@
+// The nightly batch as shipped: every robot in jobs/robots/ has a feasible nightly order, and
+// the programs those orders ask for are written and read back by the project's readers, with
+// the moves of every vendor program equal to the CSV's through the robot's controller
+// conventions and the result's waypoint configurations among them.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "cli/cli_support.hpp"
+#include "kinematics/robot.hpp"
+#include "readers.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using pipegrasp::exporter::test::ReadProgram;
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The one file in dir whose name ends in suffix, or an empty path.
+fs::path file_ending(const fs::path& dir, const std::string& suffix) {
+  fs::path found;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      EXPECT_TRUE(found.empty()) << "two files end in " << suffix << " in " << dir;
+      found = entry.path();
+    }
+  }
+  return found;
+}
+
+class NightlyPrograms : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = fs::temp_directory_path() / ("pipegrasp-nightly-programs-" + std::to_string(::getpid()));
+    fs::remove_all(out_);
+    const std::string command = "cd '" + std::string(PIPEGRASP_SOURCE_DIR) + "' && timeout " +
+                                std::to_string(pipegrasp::cli_test::scaled_timeout(600)) + " '" +
+                                PIPEGRASP_BINARY_DIR + "/pipegrasp' batch jobs/nightly --out '" + out_.string() +
+                                "' --cache off >'" + out_.string() + ".stdout' 2>'" + out_.string() + ".stderr'";
+    const int raw = std::system(command.c_str());
+    status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(out_);
+    fs::remove(out_.string() + ".stdout");
+    fs::remove(out_.string() + ".stderr");
+  }
+  static fs::path out_;
+  static int status_;
+};
+fs::path NightlyPrograms::out_;
+int NightlyPrograms::status_ = -1;
+
+TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithTheResult) {
+  // jobs/nightly/invalid-order.yaml breaks the schema on purpose.
+  ASSERT_EQ(status_, 2) << read_file(out_.string() + ".stderr");
+
+  std::set<std::string> robots_with_feasible_order, vendor_formats_read;
+  int orders_read = 0;
+  for (const auto& entry : fs::directory_iterator(out_)) {
+    const fs::path result_file = entry.path() / "result.json";
+    if (!entry.is_directory() || !fs::exists(result_file)) continue;
+    const json result = json::parse(read_file(result_file));
+    if (result["cost"]["total"].is_null()) continue;  // infeasible on purpose
+    SCOPED_TRACE(result["order"].get<std::string>());
+
+    const fs::path order_file = fs::path(PIPEGRASP_SOURCE_DIR) / result["order_file"].get<std::string>();
+    const YAML::Node order = YAML::LoadFile(order_file.string());
+    const fs::path robot_file = order_file.parent_path() / order["robot"].as<std::string>();
+    pipegrasp::kinematics::RobotLoadOptions options;
+    options.allowed_root = fs::path(PIPEGRASP_SOURCE_DIR) / "jobs";
+    const auto robot = pipegrasp::kinematics::Robot::load(robot_file, options);
+    robots_with_feasible_order.insert(fs::canonical(robot_file).filename().string());
+
+    const fs::path csv = file_ending(entry.path(), ".csv");
+    ASSERT_FALSE(csv.empty()) << "every nightly order exports csv";
+    const ReadProgram reference = pipegrasp::exporter::test::read_csv(read_file(csv));
+
+    // The result's waypoint configurations are the carry moves, in order.
+    std::size_t next_move = 0;
+    for (const auto& waypoint : result["waypoints"]) {
+      const auto q = waypoint["joints_rad"].get<std::vector<double>>();
+      bool found = false;
+      for (; next_move < reference.moves.size() && !found; ++next_move) {
+        found = true;
+        for (std::size_t j = 0; j < q.size(); ++j) found = found && std::abs(reference.moves[next_move].angles[j] - q[j]) <= 1e-9;
+      }
+      EXPECT_TRUE(found) << "a waypoint's configuration is not among the CSV's moves";
+    }
+
+    std::map<std::string, ReadProgram> programs;
+    if (const fs::path mod = file_ending(entry.path(), ".mod"); !mod.empty())
+      programs["rapid"] = pipegrasp::exporter::test::read_rapid(read_file(mod));
+    if (const fs::path src = file_ending(entry.path(), ".src"); !src.empty())
+      programs["krl"] = pipegrasp::exporter::test::read_krl(read_file(src), read_file(file_ending(entry.path(), ".dat")));
+    if (const fs::path script = file_ending(entry.path(), ".script"); !script.empty())
+      programs["urscript"] = pipegrasp::exporter::test::read_urscript(read_file(script));
+    if (const fs::path ros = file_ending(entry.path(), ".joint_trajectory.yaml"); !ros.empty())
+      programs["ros"] = pipegrasp::exporter::test::read_ros(read_file(ros));
+    for (const auto& [format, program] : programs) {
+      SCOPED_TRACE(format);
+      const bool vendor = format != "ros";
+      if (vendor) vendor_formats_read.insert(format);
+      const double unit = format == "krl" || format == "rapid" ? std::numbers::pi / 180.0 : 1.0;
+      const double tolerance = unit == 1.0 ? 1e-9 : 1e-8;
+      ASSERT_EQ(program.moves.size(), reference.moves.size());
+      for (std::size_t k = 0; k < program.moves.size(); ++k) {
+        for (std::size_t j = 0; j < 6; ++j) {
+          const auto& convention = robot.controller();
+          const double q = (program.moves[k].angles[j] * unit - (vendor ? convention.offset[j] : 0.0)) /
+                           (vendor ? convention.sign[j] : 1.0);
+          EXPECT_NEAR(q, reference.moves[k].angles[j], tolerance) << "move " << k << " joint " << j;
+        }
+      }
+      if (vendor) {
+        EXPECT_EQ(program.gripper_output, robot.controller().gripper_output);
+      }
+    }
+    ++orders_read;
+  }
+  EXPECT_GE(orders_read, 3);
+  EXPECT_EQ(vendor_formats_read, (std::set<std::string>{"krl", "rapid", "urscript"}));
+  std::set<std::string> shipped;
+  for (const auto& entry : fs::directory_iterator(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "robots")) {
+    if (entry.path().extension() == ".yaml") shipped.insert(entry.path().filename().string());
+  }
+  EXPECT_EQ(robots_with_feasible_order, shipped) << "every shipped robot needs a feasible nightly order";
+}
+
+}  // namespace
