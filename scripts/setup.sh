@@ -13,6 +13,8 @@ packages=(
   # The fault tests (strace: kill -9 at a chosen system call) and the fuzzing test (clang with
   # its libFuzzer and sanitizer runtimes).
   strace clang libclang-rt-14-dev
+  # The Slurm test's one-node cluster (scripts/slurm-local.sh).
+  slurm-wlm munge
 )
 
 missing=()
@@ -34,5 +36,6 @@ fi
 
 echo "setup: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Another apt-get on the machine holds the dpkg lock for a while: wait for it rather than fail.
+apt-get -o DPkg::Lock::Timeout=600 update -qq
+apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}"
