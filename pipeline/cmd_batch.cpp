@@ -94,6 +94,9 @@ struct Row {
   bool skipped = false;
   std::optional<std::string> input_hash;
   std::optional<std::string> error;
+  /// Where OUT/<id>/ lies relative to the summary: "" for a batch's own, shard-K for a row of
+  /// a combined summary.
+  std::string results_dir;
 };
 
 bool skipped_directory(const fs::path& name) {
@@ -378,6 +381,28 @@ nlohmann::ordered_json row_json(const Row& r) {
           {"input_hash", or_null(r.input_hash)}, {"error", or_null(r.error)}};
 }
 
+// A row of a shard's summary.json, as row_json wrote it. Throws nlohmann::json's exceptions for
+// anything else.
+Row row_from_json(const nlohmann::ordered_json& j) {
+  const auto optional_string = [&](const char* key) {
+    return j.at(key).is_null() ? std::nullopt : std::optional<std::string>(j.at(key).get<std::string>());
+  };
+  Row r;
+  r.file = j.at("file").get<std::string>();
+  r.id = optional_string("id");
+  r.status = j.at("status").get<std::string>();
+  r.grasp = optional_string("grasp");
+  if (!j.at("cost").is_null()) r.cost = j.at("cost").get<double>();
+  if (!j.at("constraint_cost").is_null()) r.constraint_cost = j.at("constraint_cost").get<int>();
+  r.evaluations = j.at("evaluations").get<std::uint64_t>();
+  r.cache_hits = j.at("cache_hits").get<std::uint64_t>();
+  r.seconds = j.at("seconds").get<double>();
+  r.skipped = j.at("skipped").get<bool>();
+  r.input_hash = optional_string("input_hash");
+  r.error = optional_string("error");
+  return r;
+}
+
 std::string markdown_cell(std::string text) {
   std::string out;
   for (char c : text) {
@@ -424,8 +449,9 @@ std::string summary_html(const std::vector<Row>& rows, const nlohmann::ordered_j
     if (r.cost) cost << std::setprecision(10) << *r.cost;
     else if (r.constraint_cost) cost << "constraint " << *r.constraint_cost;
     std::string id = html_escape(r.id.value_or(""));
-    if (r.id && fs::exists(out / *r.id / "report.html")) {
-      id = "<a href=\"" + html_escape(*r.id) + "/report.html\">" + id + "</a>";
+    const std::string order_dir = r.results_dir.empty() ? r.id.value_or("") : r.results_dir + "/" + r.id.value_or("");
+    if (r.id && fs::exists(out / order_dir / "report.html")) {
+      id = "<a href=\"" + html_escape(order_dir) + "/report.html\">" + id + "</a>";
     }
     html << "<tr><td>" << html_escape(r.file) << "</td><td>" << id << "</td><td class=\"" << r.status << "\">"
          << r.status << (r.skipped ? " (skipped)" : "") << "</td><td>" << html_escape(r.grasp.value_or(""))
@@ -506,6 +532,8 @@ struct Batch {
           write_order_outputs(context, outcome.best, outcome.report, doc, result_file.parent_path());
         });
         fill_from_result(row, doc);
+        // The whole search came from the cache: every one of its evaluations.
+        if (outcome.certified_from_cache) row.cache_hits = row.evaluations;
       }
     } catch (const Abandoned&) {
       Row abandoned;
@@ -540,6 +568,82 @@ struct Batch {
   }
 };
 
+// How one summary came about besides its rows: the signal that stopped it (0: none) and, for a
+// combined summary, its shards and those that wrote no summary.
+struct SummaryScope {
+  int stopped_by = 0;
+  nlohmann::ordered_json shards;       ///< null for a batch's own summary
+  std::vector<std::string> missing;  ///< shards of a combined summary that wrote none
+};
+
+// Writes OUT/summary.json, .md and .html of `rows`, prints the one-line account on stdout and
+// returns the exit status: 128 + the signal when stopped by one, else 1 when some order failed
+// with an internal error or some shard wrote no summary, else 2 when some order was invalid,
+// else 0.
+int write_summaries(const fs::path& out, const std::vector<Row>& rows, const std::string& dir,
+                    const std::string& shard, double seconds, const SummaryScope& scope) {
+  std::map<std::string, int> counts{{"ok", 0}, {"infeasible", 0}, {"invalid", 0}, {"error", 0}, {"stopped", 0}};
+  int skipped = 0;
+  for (const Row& r : rows) {
+    ++counts[r.status];
+    skipped += r.skipped ? 1 : 0;
+  }
+  const int stopped_by = scope.stopped_by;
+  const bool shard_lost = !scope.missing.empty();
+  const int status = stopped_by != 0                       ? 128 + stopped_by
+                     : counts["error"] > 0 || shard_lost ? 1
+                     : counts["invalid"] > 0             ? 2
+                                                         : 0;
+  std::string outcome =
+      stopped_by != 0 ? std::string("stopped by ") + signal_name(stopped_by) + " after " +
+                            std::to_string(rows.size() - static_cast<std::size_t>(counts["stopped"])) + " of " +
+                            std::to_string(rows.size()) + " orders; run the batch again to finish it"
+      : counts["error"] > 0 ? "some orders failed with an internal error"
+      : shard_lost          ? "some shards wrote no summary"
+      : status == 2         ? "some orders were invalid; every valid order succeeded"
+                            : "every order succeeded";
+  for (const std::string& missing : scope.missing) {
+    outcome += "; " + missing + " has no summary.json (its task failed or was killed), its orders are not listed";
+  }
+  nlohmann::ordered_json summary;
+  summary["dir"] = dir;
+  summary["shard"] = shard;
+  summary["orders"] = rows.size();
+  summary["counts"] = {{"ok", counts["ok"]},         {"infeasible", counts["infeasible"]},
+                       {"invalid", counts["invalid"]}, {"error", counts["error"]},
+                       {"stopped", counts["stopped"]}, {"skipped", skipped}};
+  summary["exit_status"] = status;
+  summary["outcome"] = outcome;
+  summary["evaluator_version"] = evaluate::kEvaluatorVersion;
+  summary["seconds"] = seconds;
+  if (!scope.shards.is_null()) summary["shards"] = scope.shards;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Row& r : rows) {
+    list.push_back(row_json(r));
+    if (!r.results_dir.empty()) list.back()["results_dir"] = r.results_dir;
+  }
+  summary["rows"] = std::move(list);
+  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(out / "summary.md", summary_markdown(rows, summary));
+  write_file_atomically(out / "summary.html", summary_html(rows, summary, out));
+  std::cout << printable((out / "summary.json").string()) << ": " << rows.size() << " orders, " << counts["ok"]
+            << " ok, " << counts["infeasible"] << " infeasible, " << counts["invalid"] << " invalid, "
+            << counts["error"] << " error, ";
+  if (counts["stopped"] > 0) std::cout << counts["stopped"] << " stopped, ";
+  std::cout << skipped << " skipped as unchanged; " << outcome << '\n';
+  return status;
+}
+
+// Removes OUT's summaries: a summary exists only for a batch that ended, so one killed on the
+// way leaves none rather than one that disagrees with the results.
+void remove_summaries(const fs::path& out) {
+  std::error_code ec;
+  for (const char* name : {"summary.json", "summary.md", "summary.html"}) {
+    fs::remove(out / name, ec);
+    if (ec) throw std::runtime_error("cannot remove the old " + (out / name).string() + ": " + ec.message());
+  }
+}
+
 int run_batch(const BatchOptions& options) {
   const auto started = Clock::now();
   const fs::path dir = options.dir;
@@ -553,12 +657,7 @@ int run_batch(const BatchOptions& options) {
   check_output_directory(out, "--out");
   StopOnSignals stop_on_signals;
   remove_stale_temporaries(out);
-  // A summary exists only for a batch that ended: the last one's goes now, so that a batch
-  // killed on the way leaves none rather than one that disagrees with the results.
-  for (const char* name : {"summary.json", "summary.md", "summary.html"}) {
-    fs::remove(out / name, ec);
-    if (ec) throw std::runtime_error("cannot remove the old " + (out / name).string() + ": " + ec.message());
-  }
+  remove_summaries(out);
 
   const std::vector<Entry> all = Discovery(dir).run();
   // Duplicate ids are decided over the whole batch, not the shard, so every shard agrees. Each
@@ -608,47 +707,93 @@ int run_batch(const BatchOptions& options) {
     std::cerr << "pipegrasp: warning: cache write failed, records not stored: " << e.what() << '\n';
   }
 
-  std::map<std::string, int> counts{{"ok", 0}, {"infeasible", 0}, {"invalid", 0}, {"error", 0}, {"stopped", 0}};
-  int skipped = 0;
-  for (const Row& r : rows) {
-    ++counts[r.status];
-    skipped += r.skipped ? 1 : 0;
+  return write_summaries(out, rows, printable(options.dir), std::to_string(shard_k) + "/" + std::to_string(shard_n),
+                         std::chrono::duration<double>(Clock::now() - started).count(), {stop_signal.load(), nullptr, {}});
+}
+
+struct CombineOptions {
+  std::vector<std::string> shards;
+  std::string out;
+};
+
+// `pipegrasp combine SHARD_OUT... --out OUT`: the summary of a sharded batch as one batch's,
+// from the summary.json of each shard's --out, given in shard order 1 … N. Rows come in the
+// batch's path order (shard K's j-th row is the batch's order j·N + K − 1), each linking its
+// results where the shard wrote them. A shard without a summary (its task failed or was killed)
+// makes the combined status 1; otherwise the status is what one batch of all the orders would
+// have returned. Every shard summary is read before anything is written.
+int run_combine(const CombineOptions& options) {
+  const fs::path out = options.out;
+  check_output_directory(out, "--out");
+  const std::size_t n = options.shards.size();
+  const std::string of_n = "/" + std::to_string(n);
+  std::vector<std::vector<Row>> shard_rows(n);
+  SummaryScope scope;
+  scope.shards = nlohmann::ordered_json::array();
+  std::optional<std::string> dir;
+  double seconds = 0;
+  const fs::path out_absolute = fs::weakly_canonical(fs::absolute(out));
+  for (std::size_t k = 0; k < n; ++k) {
+    const fs::path shard_dir = options.shards[k];
+    const fs::path file = shard_dir / "summary.json";
+    const std::string shard = std::to_string(k + 1) + of_n;
+    const std::string relative =
+        fs::weakly_canonical(fs::absolute(shard_dir)).lexically_relative(out_absolute).generic_string();
+    nlohmann::ordered_json entry{{"shard", shard}, {"results_dir", relative}, {"exit_status", nullptr}};
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+      scope.missing.push_back("shard " + shard + " (" + printable(shard_dir.string()) + ")");
+      scope.shards.push_back(entry);
+      continue;
+    }
+    const std::string name = printable(file.string());
+    nlohmann::ordered_json doc;
+    try {
+      doc = nlohmann::ordered_json::parse(read_bytes(file));
+      if (doc.at("shard").get<std::string>() != shard) {
+        throw InputError({name}, "shard",
+                         "expected shard " + shard + " (give the shards' outputs in shard order), found " +
+                             doc.at("shard").get<std::string>());
+      }
+      const std::string shard_dir_field = doc.at("dir").get<std::string>();
+      if (dir && *dir != shard_dir_field) {
+        throw InputError({name}, "dir", "expected a shard of the batch of " + *dir + ", found one of " + shard_dir_field);
+      }
+      dir = shard_dir_field;
+      for (const auto& row : doc.at("rows")) {
+        shard_rows[k].push_back(row_from_json(row));
+        shard_rows[k].back().results_dir = relative == "." ? std::string() : relative;
+      }
+      const int status = doc.at("exit_status").get<int>();
+      if (status >= 128) scope.stopped_by = std::max(scope.stopped_by, status - 128);
+      entry["exit_status"] = status;
+      seconds += doc.at("seconds").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError::about_file(name, std::string("not a batch summary: ") + e.what());
+    }
+    scope.shards.push_back(entry);
   }
-  const int stopped_by = stop_signal.load();
-  const int status = stopped_by != 0            ? 128 + stopped_by
-                     : counts["error"] > 0     ? 1
-                     : counts["invalid"] > 0   ? 2
-                                               : 0;
-  const std::string outcome =
-      stopped_by != 0 ? std::string("stopped by ") + signal_name(stopped_by) + " after " +
-                            std::to_string(rows.size() - static_cast<std::size_t>(counts["stopped"])) + " of " +
-                            std::to_string(rows.size()) + " orders; run the batch again to finish it"
-      : status == 1 ? "some orders failed with an internal error"
-      : status == 2 ? "some orders were invalid; every valid order succeeded"
-                    : "every order succeeded";
-  nlohmann::ordered_json summary;
-  summary["dir"] = printable(options.dir);
-  summary["shard"] = std::to_string(shard_k) + "/" + std::to_string(shard_n);
-  summary["orders"] = rows.size();
-  summary["counts"] = {{"ok", counts["ok"]},         {"infeasible", counts["infeasible"]},
-                       {"invalid", counts["invalid"]}, {"error", counts["error"]},
-                       {"stopped", counts["stopped"]}, {"skipped", skipped}};
-  summary["exit_status"] = status;
-  summary["outcome"] = outcome;
-  summary["evaluator_version"] = evaluate::kEvaluatorVersion;
-  summary["seconds"] = std::chrono::duration<double>(Clock::now() - started).count();
-  nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const Row& r : rows) list.push_back(row_json(r));
-  summary["rows"] = std::move(list);
-  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
-  write_file_atomically(out / "summary.md", summary_markdown(rows, summary));
-  write_file_atomically(out / "summary.html", summary_html(rows, summary, out));
-  std::cout << printable((out / "summary.json").string()) << ": " << rows.size() << " orders, " << counts["ok"]
-            << " ok, " << counts["infeasible"] << " infeasible, " << counts["invalid"] << " invalid, "
-            << counts["error"] << " error, ";
-  if (counts["stopped"] > 0) std::cout << counts["stopped"] << " stopped, ";
-  std::cout << skipped << " skipped as unchanged; " << outcome << '\n';
-  return status;
+  std::vector<Row> rows;
+  for (std::size_t j = 0;; ++j) {
+    bool any = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (j >= shard_rows[k].size()) continue;
+      rows.push_back(std::move(shard_rows[k][j]));
+      any = true;
+    }
+    if (!any) break;
+  }
+  remove_summaries(out);
+  return write_summaries(out, rows, dir.value_or(""), "1-" + std::to_string(n) + of_n, seconds, scope);
+}
+
+// The batch's outcome is its exit status; every object that holds a file has been closed by
+// then, so leaving here loses nothing.
+void exit_with(int status) {
+  if (status == 0) return;
+  std::cout.flush();
+  std::cerr.flush();
+  std::exit(status);
 }
 
 }  // namespace
@@ -665,16 +810,16 @@ void add_batch_command(CLI::App& app) {
   cmd->add_option("--threads", options->threads, "evaluation threads in all (default: all cores)");
   cmd->add_option("--shard", options->shard, "run only shard K of N: the orders with index i mod N = K-1");
   cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");
-  cmd->callback([options] {
-    const int status = run_batch(*options);
-    // The batch's outcome is its exit status; every object that holds a file (the cache) has
-    // been closed by run_batch, so leaving here loses nothing.
-    if (status != 0) {
-      std::cout.flush();
-      std::cerr.flush();
-      std::exit(status);
-    }
-  });
+  cmd->callback([options] { exit_with(run_batch(*options)); });
+}
+
+void add_combine_command(CLI::App& app) {
+  auto options = std::make_shared<CombineOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "combine", "Combine the summaries of a sharded batch's shards (their --out, in shard order) into one in OUT");
+  cmd->add_option("SHARD_OUT", options->shards, "each shard's output directory, shard 1 first")->required();
+  cmd->add_option("--out", options->out, "where the combined summary.json, .md and .html go")->required();
+  cmd->callback([options] { exit_with(run_combine(*options)); });
 }
 
 }  // namespace pipegrasp::cli

@@ -14,6 +14,7 @@ void add_evaluate_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_cache_command(CLI::App& app);
 void add_batch_command(CLI::App& app);
+void add_combine_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 /// `command_line` is the command as typed, recorded with the benchmark's results.
 void add_bench_command(CLI::App& app, const std::string& command_line);

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   pipegrasp::cli::add_run_command(app);
   pipegrasp::cli::add_cache_command(app);
   pipegrasp::cli::add_batch_command(app);
+  pipegrasp::cli::add_combine_command(app);
   pipegrasp::cli::add_export_command(app);
   app.add_subcommand("bench", "Benchmarks of the whole pipeline (see `pipegrasp bench --help`)");
 #endif
