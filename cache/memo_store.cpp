@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,21 +27,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kKinds = 2;
+constexpr std::size_t kKinds = 3;
 constexpr std::size_t kMaxReportedConflicts = 100;
 
-std::size_t slot(RecordKind kind) { return kind == RecordKind::grasp_evaluation ? 0 : 1; }
-constexpr std::array<RecordKind, kKinds> kAllKinds = {RecordKind::grasp_evaluation,
-                                                      RecordKind::deformation};
+std::size_t slot(RecordKind kind) { return static_cast<std::size_t>(kind); }
+constexpr std::array<RecordKind, kKinds> kAllKinds = {RecordKind::grasp_evaluation, RecordKind::deformation,
+                                                      RecordKind::certified_result};
 
-// Table and index-column name per kind. They are identifiers fixed at compile time, the only
-// text ever spliced into SQL; every value is bound.
+// Table and index-column name per kind, and the schema version that added the table. They are
+// identifiers fixed at compile time, the only text ever spliced into SQL; every value is bound.
 struct KindNames {
   const char* table;
   const char* index_column;
+  int since_version;
 };
-constexpr std::array<KindNames, kKinds> kNames = {
-    {{"grasp_evaluations", "grasp_index"}, {"deformations", "position_index"}}};
+constexpr std::array<KindNames, kKinds> kNames = {{{"grasp_evaluations", "grasp_index", 1},
+                                                   {"deformations", "position_index", 1},
+                                                   {"certified_results", "search_index", 2}}};
 
 // The schema of version kSchemaVersion exactly as created, which is also how SQLite keeps it in
 // sqlite_schema; verify() and open() compare against this text.
@@ -48,29 +51,37 @@ struct SchemaObject {
   const char* type;
   const char* name;
   const char* sql;
+  int since_version;  ///< the schema version that created it
 };
-constexpr std::array<SchemaObject, 3> kSchema = {{
+constexpr std::array<SchemaObject, 4> kSchema = {{
     {"table", "contexts",
-     "CREATE TABLE contexts (id INTEGER PRIMARY KEY, digest TEXT NOT NULL UNIQUE)"},
+     "CREATE TABLE contexts (id INTEGER PRIMARY KEY, digest TEXT NOT NULL UNIQUE)", 1},
     {"table", "grasp_evaluations",
      "CREATE TABLE grasp_evaluations (context_id INTEGER NOT NULL, grasp_index INTEGER NOT "
-     "NULL, value BLOB NOT NULL, PRIMARY KEY (context_id, grasp_index))"},
+     "NULL, value BLOB NOT NULL, PRIMARY KEY (context_id, grasp_index))",
+     1},
     {"table", "deformations",
      "CREATE TABLE deformations (context_id INTEGER NOT NULL, position_index INTEGER NOT NULL, "
-     "value BLOB NOT NULL, PRIMARY KEY (context_id, position_index))"},
+     "value BLOB NOT NULL, PRIMARY KEY (context_id, position_index))",
+     1},
+    {"table", "certified_results",
+     "CREATE TABLE certified_results (context_id INTEGER NOT NULL, search_index INTEGER NOT NULL, "
+     "value BLOB NOT NULL, PRIMARY KEY (context_id, search_index))",
+     2},
 }};
 
-// Migrations: kMigrations[v] takes a file from user_version v to v + 1. Step 0 creates the
-// schema in an empty file. A future version 2 appends its ALTER/CREATE statements as step 1;
-// every step runs in the same transaction as the user_version update, so a killed migration
-// leaves the old version intact.
+// Migrations: migrations()[v] takes a file from user_version v to v + 1: step 0 creates the
+// version-1 schema in an empty file, step 1 adds version 2's table of certified results (a
+// version-1 cache keeps every record). Every step runs in the same transaction as the
+// user_version update, so a killed migration leaves the old version intact.
 const std::vector<std::vector<const char*>>& migrations() {
   static const std::vector<std::vector<const char*>> steps = {
       {kSchema[0].sql, kSchema[1].sql, kSchema[2].sql},
+      {kSchema[3].sql},
   };
   return steps;
 }
-static_assert(kSchemaVersion == 1, "add a migration step for the new schema version");
+static_assert(kSchemaVersion == 2, "add a migration step for the new schema version");
 
 // SQLite said the file is not a database or is corrupt. open() turns it into recovery or
 // CacheFileError; met later, while using a store, it is just a CacheError to the caller.
@@ -230,9 +241,10 @@ std::vector<std::string> query_column(sqlite3* db, const std::string& sql) {
   return rows;
 }
 
-// Differences between the objects in `schema` (of database `db_name`) and kSchema; empty when
-// they agree. Objects SQLite makes itself (sqlite_autoindex_*, sqlite_stat*) are not compared.
-std::vector<std::string> schema_differences(sqlite3* db, const std::string& db_name) {
+// Differences between the objects in `schema` (of database `db_name`) and kSchema as of schema
+// version `version`; empty when they agree. Objects SQLite makes itself (sqlite_autoindex_*,
+// sqlite_stat*) are not compared.
+std::vector<std::string> schema_differences(sqlite3* db, const std::string& db_name, int version = kSchemaVersion) {
   Statement s(db, "SELECT type, name, sql FROM \"" + db_name +
                       "\".sqlite_schema WHERE name NOT LIKE 'sqlite\\_%' ESCAPE '\\' "
                       "ORDER BY name");
@@ -241,6 +253,7 @@ std::vector<std::string> schema_differences(sqlite3* db, const std::string& db_n
   while (use->step()) found[use->column_text(1)] = {use->column_text(0), use->column_text(2)};
   std::vector<std::string> problems;
   for (const auto& object : kSchema) {
+    if (object.since_version > version) continue;
     const auto it = found.find(object.name);
     if (it == found.end()) {
       problems.push_back(std::string("missing ") + object.type + " " + object.name);
@@ -296,23 +309,36 @@ fs::path move_aside(const fs::path& file) {
 
 // An advisory lock on `<file>.lock` held while a file is checked, repaired or migrated, so that
 // processes opening one file at once take turns. Without a writable directory there is no lock
-// (and nothing could be repaired there anyway).
+// (and nothing could be repaired there anyway). The holder removes the lock file before it lets
+// go, so that no lock file stays beside the cache; a process that was waiting on the removed
+// file finds, once it holds that lock, that the name no longer leads to it, and starts over
+// with the name's current file, so two processes never both believe they hold the lock.
 class OpenLock {
  public:
-  explicit OpenLock(const fs::path& file) {
-    const std::string name = file.string() + ".lock";
-    fd_ = ::open(name.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) return;
-    while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+  explicit OpenLock(const fs::path& file) : name_(file.string() + ".lock") {
+    for (;;) {
+      fd_ = ::open(name_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd_ < 0) return;
+      while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+      }
+      struct stat held {}, named {};
+      if (::fstat(fd_, &held) == 0 && ::stat(name_.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+          held.st_ino == named.st_ino) {
+        return;
+      }
+      ::close(fd_);
     }
   }
   ~OpenLock() {
-    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+    if (fd_ < 0) return;
+    ::unlink(name_.c_str());
+    ::close(fd_);  // closing releases the lock
   }
   OpenLock(const OpenLock&) = delete;
   OpenLock& operator=(const OpenLock&) = delete;
 
  private:
+  std::string name_;
   int fd_ = -1;
 };
 
@@ -352,8 +378,8 @@ int inspect(sqlite3* db, const std::string& db_name, bool integrity_check) {
     throw BadFile("an SQLite database that is not a pipegrasp cache (it has " + join(names, ", ") +
                   " and no schema version)");
   }
-  if (version == kSchemaVersion) {
-    const auto problems = schema_differences(db, db_name);
+  if (version > 0) {
+    const auto problems = schema_differences(db, db_name, version);
     if (!problems.empty()) throw BadFile("wrong schema: " + join(problems, "; "));
   }
   // integrity_check, not quick_check: quick_check does not compare an index with its table, and
@@ -371,7 +397,12 @@ int inspect(sqlite3* db, const std::string& db_name, bool integrity_check) {
 }  // namespace
 
 std::string_view to_string(RecordKind kind) noexcept {
-  return kind == RecordKind::grasp_evaluation ? "grasp_evaluation" : "deformation";
+  switch (kind) {
+    case RecordKind::grasp_evaluation: return "grasp_evaluation";
+    case RecordKind::deformation: return "deformation";
+    case RecordKind::certified_result: return "certified_result";
+  }
+  return "unknown";
 }
 
 struct MemoStore::Impl {
@@ -782,10 +813,12 @@ Stats MemoStore::stats() {
     s.grasp_evaluations =
         static_cast<std::uint64_t>(query_int(db, "SELECT count(*) FROM grasp_evaluations"));
     s.deformations = static_cast<std::uint64_t>(query_int(db, "SELECT count(*) FROM deformations"));
+    s.certified_results = static_cast<std::uint64_t>(query_int(db, "SELECT count(*) FROM certified_results"));
     s.contexts = static_cast<std::uint64_t>(query_int(
         db,
         "SELECT count(*) FROM contexts c WHERE EXISTS (SELECT 1 FROM grasp_evaluations "
-        "WHERE context_id = c.id) OR EXISTS (SELECT 1 FROM deformations WHERE context_id = c.id)"));
+        "WHERE context_id = c.id) OR EXISTS (SELECT 1 FROM deformations WHERE context_id = c.id) "
+        "OR EXISTS (SELECT 1 FROM certified_results WHERE context_id = c.id)"));
     s.page_count = static_cast<std::uint64_t>(query_int(db, "PRAGMA page_count"));
     s.page_size = static_cast<std::uint64_t>(query_int(db, "PRAGMA page_size"));
     s.freelist_pages = static_cast<std::uint64_t>(query_int(db, "PRAGMA freelist_count"));
@@ -851,6 +884,7 @@ void MemoStore::clear() {
   impl_->write_transaction([&] {
     exec(db, "DELETE FROM grasp_evaluations");
     exec(db, "DELETE FROM deformations");
+    exec(db, "DELETE FROM certified_results");
     exec(db, "DELETE FROM contexts");
   });
 }
@@ -865,11 +899,13 @@ MergeReport MemoStore::merge(const fs::path& other) {
     throw CacheFileError(other.string() + " is this cache's own file");
   }
   // Check the other file on a read-only connection of its own first: ATTACH would accept any
-  // file, and a bad one must be reported, never repaired.
+  // file, and a bad one must be reported, never repaired. An older version lacks the tables
+  // its successors added, and has no records of their kinds.
+  int other_version = 0;
   try {
     DbHandle probe = open_connection(other.string(), true, impl_->options);
-    const int version = impl_->read_retry([&] { return inspect(probe.get(), "main", true); });
-    if (version == 0) {
+    other_version = impl_->read_retry([&] { return inspect(probe.get(), "main", true); });
+    if (other_version == 0) {
       // An empty SQLite file (or an empty cache that was never written) has nothing to give.
       return report;
     }
@@ -892,6 +928,7 @@ MergeReport MemoStore::merge(const fs::path& other) {
     impl_->write_transaction([&] {
       report = MergeReport{};
       for (const RecordKind kind : kAllKinds) {
+        if (kNames[slot(kind)].since_version > other_version) continue;
         const std::string table = kNames[slot(kind)].table;
         const std::string column = kNames[slot(kind)].index_column;
         const std::string both = " FROM other." + table +
@@ -913,12 +950,16 @@ MergeReport MemoStore::merge(const fs::path& other) {
         }
       }
       // Only contexts that have records: an empty context would only bloat this store.
-      exec(db,
-           "INSERT INTO main.contexts (digest) SELECT digest FROM other.contexts oc WHERE "
-           "EXISTS (SELECT 1 FROM other.grasp_evaluations WHERE context_id = oc.id) OR "
-           "EXISTS (SELECT 1 FROM other.deformations WHERE context_id = oc.id) "
-           "ON CONFLICT DO NOTHING");
+      std::string with_records;
       for (const RecordKind kind : kAllKinds) {
+        if (kNames[slot(kind)].since_version > other_version) continue;
+        with_records += std::string(with_records.empty() ? "" : " OR ") + "EXISTS (SELECT 1 FROM other." +
+                        kNames[slot(kind)].table + " WHERE context_id = oc.id)";
+      }
+      exec(db, "INSERT INTO main.contexts (digest) SELECT digest FROM other.contexts oc WHERE " + with_records +
+                   " ON CONFLICT DO NOTHING");
+      for (const RecordKind kind : kAllKinds) {
+        if (kNames[slot(kind)].since_version > other_version) continue;
         const std::string table = kNames[slot(kind)].table;
         const std::string column = kNames[slot(kind)].index_column;
         exec(db, "INSERT INTO main." + table + " (context_id, " + column +
@@ -927,7 +968,8 @@ MergeReport MemoStore::merge(const fs::path& other) {
                      "mc.digest = oc.digest WHERE true ON CONFLICT DO NOTHING");
         const auto added = static_cast<std::uint64_t>(sqlite3_changes64(db));
         (kind == RecordKind::grasp_evaluation ? report.added_grasp_evaluations
-                                              : report.added_deformations) = added;
+         : kind == RecordKind::deformation    ? report.added_deformations
+                                              : report.added_certified_results) = added;
       }
     });
   } catch (...) {

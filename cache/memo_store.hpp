@@ -4,8 +4,9 @@
 //
 // Records. A record is a key (kind, context, index) and a value. The context is the 32-hex
 // digest of everything the result depends on (see content_hash.hpp); the index is the grasp's
-// grid index (RecordKind::grasp_evaluation) or the grasp position's index
-// (RecordKind::deformation). The value is an opaque byte string that the evaluator serialises;
+// grid index (RecordKind::grasp_evaluation), the grasp position's index
+// (RecordKind::deformation) or which exhaustive search it was (RecordKind::certified_result).
+// The value is an opaque byte string that the evaluator serialises;
 // the store never looks inside it. Because keys are content hashes, a key's value never
 // changes: writing a key that is already stored keeps the stored value, and a different value
 // for a stored key is counted as a conflict (Counters::put_conflicts, MergeReport::conflicts),
@@ -22,8 +23,8 @@
 // Sharing. Several processes may use one file at once: the file is in WAL mode (readers never
 // wait for writers), every connection waits up to MemoStoreOptions::busy_timeout for a lock and
 // then retries the transaction up to busy_retries times before failing. Opening is serialised
-// between processes by an advisory lock on `<file>.lock` (left in place, empty), so that two
-// processes that meet a corrupt file do not both move files aside.
+// between processes by an advisory lock on `<file>.lock` (removed again once the file is open), so
+// that two processes that meet a corrupt file do not both move files aside.
 //
 // Thread-safety. One MemoStore may be shared by any number of threads: every member function
 // takes one internal mutex, so calls are serialised on the store's single connection. get()
@@ -67,7 +68,8 @@ inline constexpr std::string_view kDefaultCachePath = "cache/pipegrasp.sqlite";
 
 /// The schema this code reads and writes, stored in `PRAGMA user_version`. Bump it, and add a
 /// migration step in memo_store.cpp, whenever the tables change.
-inline constexpr int kSchemaVersion = 1;
+/// 2: certified results (RecordKind::certified_result).
+inline constexpr int kSchemaVersion = 2;
 
 /// A failure while using a store that opened fine.
 class CacheError : public std::runtime_error {
@@ -98,9 +100,10 @@ class CacheVersionError : public CacheFileError {
 enum class RecordKind {
   grasp_evaluation,  ///< (context, grasp grid index) → the evaluator's result for that grasp
   deformation,       ///< (context, grasp position index) → the O2 result for that position
+  certified_result,  ///< (context, search index) → the outcome of an exhaustive search
 };
 
-/// "grasp_evaluation" or "deformation", as in stats() output.
+/// "grasp_evaluation", "deformation" or "certified_result", as in stats() output.
 std::string_view to_string(RecordKind kind) noexcept;
 
 struct MemoStoreOptions {
@@ -140,6 +143,7 @@ struct Stats {
   int schema_version = 0;  ///< PRAGMA user_version
   std::uint64_t grasp_evaluations = 0;
   std::uint64_t deformations = 0;
+  std::uint64_t certified_results = 0;
   std::uint64_t contexts = 0;  ///< distinct context keys that have at least one record
   std::uint64_t page_count = 0;
   std::uint64_t page_size = 0;
@@ -165,6 +169,7 @@ struct MergeConflict {
 struct MergeReport {
   std::uint64_t added_grasp_evaluations = 0;
   std::uint64_t added_deformations = 0;
+  std::uint64_t added_certified_results = 0;
   std::uint64_t already_present = 0;     ///< records of the other store this one had, same value
   std::uint64_t conflict_count = 0;      ///< records of the other store this one had, other value
   std::vector<MergeConflict> conflicts;  ///< the first (at most 100) conflicts, in key order

@@ -51,7 +51,10 @@ pc::MemoStore open_store(const CacheOptions& options, bool create, bool recover)
 json to_json(const pc::Stats& s) {
   return {{"path", s.path},
           {"schema_version", s.schema_version},
-          {"records", {{"grasp_evaluation", s.grasp_evaluations}, {"deformation", s.deformations}}},
+          {"records",
+           {{"grasp_evaluation", s.grasp_evaluations},
+            {"deformation", s.deformations},
+            {"certified_result", s.certified_results}}},
           {"contexts", s.contexts},
           {"page_size", s.page_size},
           {"page_count", s.page_count},
@@ -174,7 +177,8 @@ void add_cache_command(CLI::App& app) {
         print({{"path", options->file},
                {"removed",
                 {{"grasp_evaluation", before.grasp_evaluations},
-                 {"deformation", before.deformations}}}});
+                 {"deformation", before.deformations},
+                 {"certified_result", before.certified_results}}}});
       });
 
   CLI::App* show_cmd =
@@ -208,7 +212,8 @@ void add_cache_command(CLI::App& app) {
            {"other", options->other},
            {"added",
             {{"grasp_evaluation", report.added_grasp_evaluations},
-             {"deformation", report.added_deformations}}},
+             {"deformation", report.added_deformations},
+             {"certified_result", report.added_certified_results}}},
            {"already_present", report.already_present},
            {"conflict_count", report.conflict_count},
            {"conflicts", conflicts}});

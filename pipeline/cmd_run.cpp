@@ -69,7 +69,8 @@ void add_run_command(CLI::App& app) {
               << doc["grasp"]["label"].get<std::string>() << " cost "
               << (report.score.feasible() ? std::to_string(report.score.total) : "-") << " constraint "
               << report.score.constraint_cost << ", " << run.evaluations << " evaluations, "
-              << run.seconds << " s\n";
+              << run.seconds << " s" << (outcome.certified_from_cache ? " (certified result from the cache)" : "")
+              << '\n';
   });
 }
 

@@ -97,6 +97,87 @@ std::uint64_t store_deformations(const evaluate::Problem& problem, cache::MemoSt
   return stored;
 }
 
+// A certified search, as stored: the best grasp's grid index, whether a feasible grasp exists,
+// the evaluation count and result.json's `exhaustive` object. Record format 1: the line
+// "pipegrasp.certified/1" and that object as JSON (nlohmann::json writes every double so that
+// it reads back to the same bits). Its key is the order's grasp context (context_key: the
+// robot, cell, pipe, trajectory, settings and evaluator version the search's result depends on)
+// and the search index 2 × optimise::kExhaustiveVersion + survey, so that another search
+// version or a survey is another record.
+constexpr std::string_view kCertifiedRecordHeader = "pipegrasp.certified/1\n";
+
+std::int64_t certified_search_index(bool survey) { return 2 * optimise::kExhaustiveVersion + (survey ? 1 : 0); }
+
+struct CertifiedSearch {
+  std::uint64_t best_index = 0;
+  bool found = false;
+  std::uint64_t evaluations = 0;
+  nlohmann::ordered_json exhaustive;
+};
+
+std::string encode_certified(const CertifiedSearch& search) {
+  const nlohmann::ordered_json doc{{"best", search.best_index},
+                                   {"found", search.found},
+                                   {"evaluations", search.evaluations},
+                                   {"exhaustive", search.exhaustive}};
+  return std::string(kCertifiedRecordHeader) + doc.dump();
+}
+
+// The search a record holds, or nothing when it is not a format-1 record of a grasp on this
+// grid (another format or damaged: searched again).
+std::optional<CertifiedSearch> decode_certified(std::string_view bytes, const frame::GraspGrid& grid) {
+  if (!bytes.starts_with(kCertifiedRecordHeader)) return std::nullopt;
+  try {
+    const auto doc = nlohmann::ordered_json::parse(bytes.substr(kCertifiedRecordHeader.size()));
+    CertifiedSearch search{doc.at("best").get<std::uint64_t>(), doc.at("found").get<bool>(),
+                           doc.at("evaluations").get<std::uint64_t>(), doc.at("exhaustive")};
+    if (search.best_index >= grid.size() || !search.exhaustive.is_object()) return std::nullopt;
+    return search;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The exhaustive search of `problem`, or the one stored for its context.
+CertifiedSearch certified_search(const evaluate::Problem& problem, const OrderRunSettings& settings,
+                                 cache::MemoStore* store, const std::string& context, bool& from_cache) {
+  const std::int64_t index = certified_search_index(settings.survey);
+  from_cache = false;
+  if (store != nullptr) {
+    try {
+      if (const auto bytes = store->get(cache::RecordKind::certified_result, context, index)) {
+        if (auto search = decode_certified(*bytes, problem.grid())) {
+          from_cache = true;
+          return std::move(*search);
+        }
+      }
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache read failed, searching again: " << e.what() << '\n';
+    }
+  }
+  optimise::ExhaustiveSettings exhaustive;
+  exhaustive.threads = settings.threads;
+  exhaustive.survey = settings.survey;
+  const optimise::ExhaustiveResult result = optimise::exhaustive(problem, exhaustive);
+  CertifiedSearch search;
+  search.found = result.found;
+  search.evaluations = result.full_evaluations;
+  search.exhaustive = exhaustive_json(problem, result);
+  const frame::GridGrasp best =
+      result.found ? result.best.grasp : best_infeasible(problem, settings.threads, search.evaluations);
+  search.best_index = problem.grid().index_of(best);
+  if (store != nullptr) {
+    try {
+      store->put(cache::RecordKind::certified_result, context, index, encode_certified(search));
+      store->flush();
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache write failed, the certified result is not stored: " << e.what()
+                << '\n';
+    }
+  }
+  return search;
+}
+
 }  // namespace
 
 cache::MemoStore open_cache(const std::string& option) {
@@ -214,14 +295,11 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
   run.algorithm = optimiser.algorithm;
   run.single_ik = settings.single_ik;
   if (optimiser.algorithm == "exhaustive") {
-    optimise::ExhaustiveSettings exhaustive;
-    exhaustive.threads = settings.threads;
-    exhaustive.survey = settings.survey;
-    const optimise::ExhaustiveResult result = optimise::exhaustive(problem, exhaustive);
-    run.certified = result.found;
-    run.evaluations = result.full_evaluations;
-    run.exhaustive = exhaustive_json(problem, result);
-    outcome.best = result.found ? result.best.grasp : best_infeasible(problem, settings.threads, run.evaluations);
+    CertifiedSearch search = certified_search(problem, settings, store, outcome.context_key, outcome.certified_from_cache);
+    run.certified = search.found;
+    run.evaluations = search.evaluations;
+    run.exhaustive = std::move(search.exhaustive);
+    outcome.best = problem.grid().at(search.best_index);
   } else {
     run.strategy = optimiser.algorithm == "bees" ? std::optional<std::string>(optimiser.strategy) : std::nullopt;
     run.seed = optimiser.seed;

@@ -93,11 +93,15 @@ struct OrderRunOutcome {
   std::string context_key;
   std::string deformation_context_key;
   DeformationCacheUse deformations;
+  /// The exhaustive search's outcome came from the store (RecordKind::certified_result).
+  bool certified_from_cache = false;
 };
 
-/// Optimises `context`'s order as `settings` say (the metaheuristics through CachedEvaluator;
-/// the exhaustive search uncached, since its bounded evaluations are not complete scores) and
-/// evaluates the best grasp in detail. With a store, every algorithm first preloads the
+/// Optimises `context`'s order as `settings` say and evaluates the best grasp in detail. The
+/// metaheuristics go through CachedEvaluator. The exhaustive search stores no evaluations (its
+/// bounded ones are not complete scores) but its outcome: a certified result is stored under
+/// the order's context_key() and answered from the store by any later search of the same
+/// context (another order id, seed or optimiser setting, a rerun), with the same result.json. With a store, every algorithm first preloads the
 /// problem's DeformationMemo with the stored O2 of every grid position (one get_many), and in
 /// the end stores the positions the run solved. Throws InputError for settings the order
 /// cannot use (--single-ik with exhaustive). The problem's memo keeps what the run solved or

@@ -28,6 +28,10 @@
 
 namespace pipegrasp::optimise {
 
+/// Bump when exhaustive() gives another result or other counts for the same problem and
+/// settings, so that stored searches are not reused (pipeline/order_run.cpp keys them by it).
+inline constexpr int kExhaustiveVersion = 1;
+
 struct ExhaustiveSettings {
   int threads = 2;
   double near_optimum = 0.001;  ///< list every grasp within this share of the optimum (0.1%)

@@ -15,6 +15,7 @@
 #include "coarse_jobs.hpp"
 #include "cache_keys.hpp"
 #include "order_context.hpp"
+#include "optimise/exhaustive.hpp"
 #include "order_run.hpp"
 
 namespace {
@@ -228,16 +229,64 @@ TEST_F(OrderRunCache, DamagedDeformationRecordsAreSolvedAgain) {
   expect_same_result(cold, again);
 }
 
+void exhaustive(std::string& text) {
+  replace_once(text, "algorithm: bees, strategy: str3, seed: 1, max_iterations: 3", "algorithm: exhaustive");
+}
+
+void expect_same_certified_result(const cli::OrderRunOutcome& a, const cli::OrderRunOutcome& b) {
+  expect_same_result(a, b);
+  EXPECT_EQ(a.run.certified, b.run.certified);
+  ASSERT_TRUE(a.run.exhaustive && b.run.exhaustive);
+  EXPECT_EQ(a.run.exhaustive->dump(), b.run.exhaustive->dump());
+}
+
 TEST_F(OrderRunCache, ExhaustiveSearchAlsoUsesTheDeformations) {
-  const fs::path file = order("x", [](std::string& t) {
-    replace_once(t, "algorithm: bees, strategy: str3, seed: 1, max_iterations: 3", "algorithm: exhaustive");
-  });
+  const fs::path file = order("x", exhaustive);
   const cli::OrderRunOutcome cold = run(file, &store_);
   EXPECT_GT(cold.deformations.stored, 0u);
   EXPECT_EQ(store_.stats().grasp_evaluations, 0u);  // the exhaustive search stores no evaluation
   const cli::OrderRunOutcome warm = run(file, &store_);
   EXPECT_EQ(warm.deformations.computed, 0u);
   expect_same_result(cold, warm);
+}
+
+TEST_F(OrderRunCache, ACertifiedResultIsAnsweredFromTheCacheForTheSameContextOnly) {
+  const cli::OrderRunOutcome cold = run(order("x", exhaustive), &store_);
+  ASSERT_TRUE(cold.run.certified);
+  EXPECT_FALSE(cold.certified_from_cache);
+  EXPECT_EQ(store_.stats().certified_results, 1u);
+  // The same order again, and another order of the same context (other id and seed).
+  const cli::OrderRunOutcome again = run(order("x", exhaustive), &store_);
+  const cli::OrderRunOutcome other_id = run(order("y", [](std::string& t) {
+    exhaustive(t);
+    replace_once(t, "export: [", "# another order, same context\nexport: [");
+  }), &store_);
+  for (const auto* warm : {&again, &other_id}) {
+    EXPECT_TRUE(warm->certified_from_cache);
+    expect_same_certified_result(cold, *warm);
+  }
+  const cli::OrderRunOutcome off = run(order("x", exhaustive), nullptr);
+  EXPECT_FALSE(off.certified_from_cache);
+  expect_same_certified_result(cold, off);
+  // Another safety distance is another context: searched again, and stored beside the first.
+  const cli::OrderRunOutcome changed = run(order("z", [](std::string& t) {
+    exhaustive(t);
+    replace_once(t, "safety_distance_mm: 10", "safety_distance_mm: 14");
+  }), &store_);
+  EXPECT_FALSE(changed.certified_from_cache);
+  EXPECT_NE(changed.context_key, cold.context_key);
+  EXPECT_EQ(store_.stats().certified_results, 2u);
+  EXPECT_EQ(store_.counters().put_conflicts, 0u);
+}
+
+TEST_F(OrderRunCache, ADamagedCertifiedRecordIsSearchedAgain) {
+  const cli::OrderRunOutcome cold = run(order("x", exhaustive), nullptr);
+  auto damaged = cache::MemoStore::open(":memory:");
+  damaged.put(cache::RecordKind::certified_result, cold.context_key, 2 * optimise::kExhaustiveVersion,
+              "pipegrasp.certified/1\n{\"best\": 1}");
+  const cli::OrderRunOutcome again = run(order("x", exhaustive), &damaged);
+  EXPECT_FALSE(again.certified_from_cache);
+  expect_same_certified_result(cold, again);
 }
 
 }  // namespace

@@ -246,7 +246,7 @@ TEST(MemoStoreFaults, OpeningOnAFullDiskIsADiskFullError) {
 TEST(MemoStoreFaults, NewerVersionIsRefusedAndLeftUntouched) {
   const auto file = scratch_dir("MemoStoreFaults.Newer") / "c.sqlite";
   make_cache(file, 10);
-  sql(file, "PRAGMA user_version = 2;");
+  sql(file, "PRAGMA user_version = " + std::to_string(kSchemaVersion + 1) + ";");
   std::ifstream before_in(file, std::ios::binary);
   const std::string before((std::istreambuf_iterator<char>(before_in)), {});
   try {
@@ -259,6 +259,44 @@ TEST(MemoStoreFaults, NewerVersionIsRefusedAndLeftUntouched) {
   const std::string after((std::istreambuf_iterator<char>(after_in)), {});
   EXPECT_EQ(before, after);
   EXPECT_TRUE(moved_aside(file).empty());
+}
+
+// A cache of schema version 1 (no certified results) is migrated in place: every record kept,
+// the new table added, no lock file left beside it; merging a version-1 file works too.
+TEST(MemoStoreFaults, VersionOneIsMigratedWithItsRecords) {
+  const auto dir = scratch_dir("MemoStoreFaults.VersionOne");
+  const auto file = dir / "c.sqlite";
+  make_cache(file, 10);
+  std::vector<Record> records;
+  {
+    MemoStore store = MemoStore::open(file);
+    records = store.dump();
+  }
+  sql(file, "DROP TABLE certified_results; PRAGMA user_version = 1;");
+  fs::copy_file(file, dir / "old.sqlite");
+  {
+    MemoStore store = MemoStore::open(file);
+    EXPECT_TRUE(store.warnings().empty());
+    EXPECT_EQ(store.stats().schema_version, kSchemaVersion);
+    EXPECT_TRUE(store.verify().ok);
+    EXPECT_EQ(store.dump(), records);
+    store.put(RecordKind::certified_result, test_context(0), 2, "certified");
+  }
+  EXPECT_TRUE(moved_aside(file).empty());
+  EXPECT_FALSE(fs::exists(dir / "c.sqlite.lock"));
+  MemoStore fresh = MemoStore::open(dir / "fresh.sqlite");
+  const MergeReport merged = fresh.merge(dir / "old.sqlite");
+  EXPECT_EQ(merged.added_grasp_evaluations + merged.added_deformations, records.size());
+  EXPECT_EQ(merged.added_certified_results, 0u);
+  MemoStore reopened = MemoStore::open(file);
+  EXPECT_EQ(reopened.get(RecordKind::certified_result, test_context(0), 2), "certified");
+  // A version-1 file whose tables are not version 1's is moved aside like any other bad file.
+  const auto wrong = dir / "wrong.sqlite";
+  make_cache(wrong, 1);
+  sql(wrong, "PRAGMA user_version = 1;");  // it has version 2's extra table
+  MemoStore recovered = MemoStore::open(wrong);
+  EXPECT_EQ(recovered.warnings().size(), 1u);
+  EXPECT_EQ(moved_aside(wrong).size(), 1u);
 }
 
 TEST(MemoStoreFaults, EmptyFileIsAFreshCache) {
