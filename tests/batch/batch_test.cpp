@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -118,6 +119,29 @@ TEST_F(Batch, RerunHitsTheCacheForEveryGraspAndGivesTheSameResult) {
   EXPECT_EQ(stats["records"]["grasp_evaluation"], count(after_cold, pipegrasp::cache::RecordKind::grasp_evaluation));
   EXPECT_EQ(stats["records"]["deformation"], count(after_cold, pipegrasp::cache::RecordKind::deformation));
   EXPECT_EQ(stats["contexts"], 2);  // one grasp context, one deformation context
+}
+
+// result.json's text without its one timing line.
+std::string without_seconds(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (line.find("\"seconds\":") == std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
+TEST_F(Batch, ACertifiedRerunWritesTheSameResultFromTheCache) {
+  order("e", "x");
+  ASSERT_EQ(pipegrasp("run jobs/e/x.yaml --algo exhaustive --cache c.sqlite --out cold", "cold"), 0) << stderr_of("cold");
+  ASSERT_EQ(pipegrasp("run jobs/e/x.yaml --algo exhaustive --cache c.sqlite --out warm", "warm"), 0) << stderr_of("warm");
+  ASSERT_EQ(pipegrasp("run jobs/e/x.yaml --algo exhaustive --cache off --out off", "off"), 0) << stderr_of("off");
+  EXPECT_EQ(read_file(work_ / "cold.stdout").find("from the cache"), std::string::npos);
+  EXPECT_NE(read_file(work_ / "warm.stdout").find("(certified result from the cache)"), std::string::npos);
+  const std::string cold = without_seconds(read_file(work_ / "cold/x/result.json"));
+  EXPECT_NE(cold.find("\"certified\": true"), std::string::npos);
+  EXPECT_EQ(without_seconds(read_file(work_ / "warm/x/result.json")), cold);
+  EXPECT_EQ(without_seconds(read_file(work_ / "off/x/result.json")), cold);
 }
 
 TEST_F(Batch, CacheShowPrintsTheStoredEvaluationAndDeformationOfAGrasp) {
@@ -359,7 +383,29 @@ TEST_F(Batch, ShardsPlusMergeEqualOneProcess) {
     ASSERT_EQ(pipegrasp("cache --cache merged.sqlite merge cache/shard-" + shard + ".sqlite"), 0) << stderr_of();
   }
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["file"] < b["file"]; });
-  EXPECT_EQ(without_volatile(rows), without_volatile(load("single/summary.json")["rows"]));
+  const json single_summary = load("single/summary.json");
+  EXPECT_EQ(without_volatile(rows), without_volatile(single_summary["rows"]));
+  // `combine` makes the shards' summaries one: the single process's rows in its order, each
+  // pointing at its shard's results.
+  ASSERT_EQ(pipegrasp("combine shard1 shard2 shard3 --out ."), 0) << stderr_of();
+  json combined = load("summary.json");
+  EXPECT_EQ(combined["shard"], "1-3/3");
+  EXPECT_EQ(combined["counts"], single_summary["counts"]);
+  for (std::size_t i = 0; i < combined["rows"].size(); ++i) {
+    EXPECT_EQ(combined["rows"][i]["results_dir"], "shard" + std::to_string(i % 3 + 1));
+    combined["rows"][i].erase("results_dir");
+  }
+  EXPECT_EQ(without_volatile(combined["rows"]), without_volatile(single_summary["rows"]));
+  EXPECT_NE(read_file(work_ / "summary.html").find("<a href=\"shard2/s2/report.html\">s2</a>"), std::string::npos);
+  // Shards out of order are bad input and nothing is written; a shard without a summary (a
+  // task that died) is status 1, its orders missing.
+  fs::remove(work_ / "summary.json");
+  EXPECT_EQ(pipegrasp("combine shard2 shard1 shard3 --out ."), 2);
+  EXPECT_FALSE(fs::exists(work_ / "summary.json"));
+  fs::remove(work_ / "shard3/summary.json");
+  EXPECT_EQ(pipegrasp("combine shard1 shard2 shard3 --out ."), 1);
+  EXPECT_EQ(load("summary.json")["rows"].size(), single_summary["rows"].size() - 1);
+  EXPECT_NE(load("summary.json")["outcome"].get<std::string>().find("shard 3/3"), std::string::npos);
   auto merged = pipegrasp::cache::MemoStore::open(work_ / "merged.sqlite");
   auto single = pipegrasp::cache::MemoStore::open(work_ / "single.sqlite");
   const auto merged_records = merged.dump();
@@ -367,16 +413,54 @@ TEST_F(Batch, ShardsPlusMergeEqualOneProcess) {
   EXPECT_EQ(merged_records, single.dump());
 }
 
-TEST_F(Batch, SlurmScriptRunsOnAOneNodeCluster) {
-  if (std::system("command -v sbatch >/dev/null 2>&1") != 0) GTEST_SKIP() << "sbatch is not installed";
-  for (const char* id : {"n1", "n2"}) order("nightly", id, id[1] - '0');
+// jobs/slurm/nightly.sbatch --submit --wait on the shipped nightly batch, as on a cluster: the
+// array and merge jobs' ids and logs, the batch's exit status (2: its invalid order), one
+// combined summary equal to a single process's, the shard caches merged away and no lock file.
+TEST_F(Batch, SlurmNightlyActsAsOneBatch) {
+  if (std::system("scontrol ping >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no Slurm controller answers `scontrol ping`; scripts/slurm-local.sh run ctest ... starts one";
+  }
   const std::string script = std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/slurm/nightly.sbatch";
-  const std::string command = "cd '" + work_.string() + "' && PIPEGRASP='" + PIPEGRASP_BINARY_DIR +
-                              "/pipegrasp' JOBS_DIR=jobs/nightly OUT_DIR=out SHARDS=2 '" + script +
+  const std::string nightly = std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/nightly";
+  const std::string command = "cd '" + work_.string() + "' && timeout " +
+                              std::to_string(pipegrasp::cli_test::scaled_timeout(300)) + " env PIPEGRASP='" +
+                              PIPEGRASP_BINARY_DIR + "/pipegrasp' JOBS_DIR='" + nightly +
+                              "' OUT_DIR=out SHARDS=4 CPUS_PER_TASK=1 THREADS=1 TIME_LIMIT=00:10:00 '" + script +
                               "' --submit --wait >slurm.log 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(work_ / "slurm.log");
-  EXPECT_TRUE(fs::exists(work_ / "out/shard-1/summary.json"));
-  EXPECT_TRUE(fs::exists(work_ / "cache/pipegrasp.sqlite"));
+  const int raw = std::system(command.c_str());
+  const std::string log = read_file(work_ / "slurm.log");
+  ASSERT_TRUE(WIFEXITED(raw)) << log;
+  EXPECT_EQ(WEXITSTATUS(raw), 2) << log;
+
+  std::smatch ids;
+  ASSERT_TRUE(std::regex_search(log, ids, std::regex("array job ([0-9]+):[^\\n]*\\nmerge job ([0-9]+):"))) << log;
+  const std::string array_id = ids[1], merge_id = ids[2];
+  EXPECT_NE(array_id, merge_id);
+  for (const std::string task : {"1", "2", "3", "4", "merge"}) {
+    EXPECT_TRUE(fs::exists(work_ / ("out/logs/pipegrasp-nightly-" + array_id + "_" + task + ".out"))) << task;
+  }
+
+  // The merge left the main cache alone in cache/: no shard caches, journals or lock files.
+  std::vector<std::string> cache_files;
+  for (const auto& entry : fs::directory_iterator(work_ / "cache")) cache_files.push_back(entry.path().filename());
+  EXPECT_EQ(cache_files, std::vector<std::string>{"pipegrasp.sqlite"});
+
+  // One process over the whole batch, from a copy of the merged cache (the results do not
+  // depend on the cache).
+  fs::copy_file(work_ / "cache/pipegrasp.sqlite", work_ / "merged.sqlite");
+  ASSERT_EQ(pipegrasp("batch '" + nightly + "' --out single --cache merged.sqlite"), 2) << stderr_of();
+  const json combined = load("out/summary.json"), single = load("single/summary.json");
+  EXPECT_EQ(combined["exit_status"], 2);
+  EXPECT_EQ(combined["shard"], "1-4/4");
+  EXPECT_EQ(combined["counts"], single["counts"]);
+  json rows = combined["rows"];
+  for (auto& row : rows) {
+    EXPECT_TRUE(fs::exists(work_ / "out" / row["results_dir"].get<std::string>())) << row;
+    row.erase("results_dir");
+  }
+  EXPECT_EQ(without_volatile(rows), without_volatile(single["rows"]));
+  EXPECT_TRUE(fs::exists(work_ / "out/summary.md"));
+  EXPECT_NE(read_file(work_ / "out/summary.html").find("/report.html\">"), std::string::npos);
 }
 
 }  // namespace
