@@ -1,6 +1,7 @@
 // `pipegrasp batch DIR --out OUT`: the nightly batch. Every order found in DIR is validated,
 // optimised and written to OUT/<order id>/result.json; OUT/summary.json and OUT/summary.md list
-// one row per order. One bad order never stops the others.
+// one row per order. One bad order never stops the others. `pipegrasp combine` makes the
+// summaries of a batch's shards (--shard K/N) one summary of the whole batch (run_combine).
 //
 // Which files are orders: every `*.yaml` or `*.yml` file under DIR, recursively, symbolic links
 // followed, except in directories named robots, cells, meshes, urdf or slurm (the documents

@@ -97,7 +97,7 @@ start() {
     wait_for munge_answers 10 || die "munged did not answer (see /var/log/munge/munged.log)"
     cp /run/munge/munged.pid "$STATE_DIR/munged.pid"
   fi
-  slurmctld -f "$CONF"
+  slurmctld -c -f "$CONF"  # -c: no jobs recovered from a run that was killed
   slurmd -f "$CONF"
   wait_for controller_answers 30 || die "slurmctld did not answer scontrol ping (see $STATE_DIR/log/slurmctld.log)"
   # The node registers with the controller a moment after slurmd starts.
