@@ -19,3 +19,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cache_bench.cpp AND TARGET pipegrasp_cache
                         pipegrasp_collision pipegrasp_fea pipegrasp_evaluate benchmark::benchmark
                         pipegrasp_warnings)
 endif()
+
+# The fixed cost of an order in `run` and `batch` (loading, building the models, the context
+# key), from the pipeline's shared code.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/order_bench.cpp AND TARGET pipegrasp_pipeline)
+  add_executable(order_bench order_bench.cpp)
+  target_link_libraries(order_bench PRIVATE pipegrasp_pipeline benchmark::benchmark pipegrasp_warnings)
+  target_compile_definitions(order_bench PRIVATE PIPEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
