@@ -8,7 +8,7 @@ ids and seeds as on a real night. Every `--certified-every`-th order is an exhau
 a paper pipe on its shipped trajectory (certified; the contexts repeat too).
 
     bench/nightly/nightly_bench.py [--orders 60] [--work out/bench-nightly] [--threads 2]
-    bench/nightly/nightly_bench.py --generate-only DIR --orders 12
+    bench/nightly/nightly_bench.py --generate-only DIR --orders 12   (then: --root DIR, or name DIR jobs)
 
 It runs `batch` three times: cold (empty cache), warm (the cold run's cache, a fresh --out, so
 every order is optimised again and answered from the cache where it can be) and resumed (the
