@@ -7,6 +7,7 @@
 
 #include "core/pose.hpp"
 #include "evaluate/layered_path.hpp"
+#include "evaluate/wrapped_path.hpp"
 
 namespace pipegrasp::evaluate {
 namespace {
@@ -62,9 +63,12 @@ struct EvaluationWorkspace::State {
   std::vector<Eigen::Vector3d> direction;          // u_i (zero: no translation)
   // The IK graph: layer i holds waypoint i's IK solutions, vertices[layer_begin[i] + v].
   std::vector<kinematics::Joints> vertices;
+  std::vector<kinematics::SolutionTurns> vertex_turns;  // which turn variant of which branch
   std::vector<int> layer_begin;
-  std::vector<double> vertex_cost;                 // per vertex: Σ w_k · vertex term k
-  LazyGraph graph;                                 // the checks made on it
+  WrappedGraph wrapped;                            // its branches, and the checks made on it
+  std::vector<double> branch_cost;                 // per branch: Σ w_k · vertex term k
+  std::vector<double> vertex_cost;                 // per vertex: its branch's (dense search)
+  LazyGraph graph;                                 // the checks of the dense search
   std::vector<double> failed_at_t;                 // per layer pair: where its last edge failed
   std::vector<int> path;
   std::vector<kinematics::Joints> chosen;          // configuration per waypoint
@@ -77,6 +81,7 @@ struct EvaluationWorkspace::State {
   bool feasible = false;
   bool approach_failed = false;
   LayeredPathWorkspace path_workspace;
+  WrappedPathWorkspace wrapped_workspace;
   kinematics::Jacobian jacobian;
 
   explicit State(const Problem& p)
@@ -169,7 +174,8 @@ bool edge_free(State& s, std::size_t i, int u, int v, collision::Contact* contac
 
 // Segments that every path must cross in collision (count_cut_layers), with the first colliding
 // pair checked for each when a report wants it.
-int count_cut_segments(State& s, GraspReport* report, int& checked) {
+template <typename Graph>
+int count_cut_segments(State& s, Graph& graph, GraspReport* report, int& checked) {
   const auto& model = s.problem->collision_model();
   std::size_t contact_layer = 0;  // the layer pair first_contact belongs to; 0: none
   collision::Contact first_contact;
@@ -193,7 +199,7 @@ int count_cut_segments(State& s, GraspReport* report, int& checked) {
     report->cut_segments.push_back(text.str());
   };
   s.cut_examined = true;
-  return count_cut_layers(s.graph, check, on_cut, s.reachable);
+  return count_cut_layers(graph, check, on_cut, s.reachable);
 }
 
 Evaluation infeasible(int constraint_cost, GraspReport* report) {
@@ -340,30 +346,55 @@ int solve_all_ik(State& s) {
   const std::size_t n = s.problem->waypoint_count();
   int cost = 0;
   s.vertices.clear();
+  s.vertex_turns.clear();
   for (std::size_t i = 0; i < n; ++i) {
     s.layer_begin[i] = static_cast<int>(s.vertices.size());
     kinematics::solve_ik(s.problem->robot(), s.tcp[i], s.ik);
     s.vertices.insert(s.vertices.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
+    s.vertex_turns.insert(s.vertex_turns.end(), s.ik.turns.begin(), s.ik.turns.begin() + s.ik.count);
     if (s.ik.count == 0) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
     }
   }
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
+  s.wrapped.reset(std::span<const int>(s.layer_begin.data(), n + 1), s.vertices, s.vertex_turns);
   return cost;
 }
 
-// The weighted vertex cost of every vertex in s.vertices (0 in the first layer, where the
-// motion has not begun).
+// The weighted vertex cost of every branch (0 in the first layer, where the motion has not
+// begun), at its first turn variant: the variants are one pose, so one Jacobian serves them all.
+// Then every vertex's, its branch's.
 void compute_vertex_costs(State& s) {
   const ObjectiveVector& w = s.problem->weights();
+  const std::size_t n = s.problem->waypoint_count();
+  s.branch_cost.resize(s.wrapped.branch_begin(n));
   s.vertex_cost.resize(s.vertices.size());
-  for (std::size_t i = 0; i + 1 < s.layer_begin.size(); ++i) {
-    for (int v = s.layer_begin[i]; v < s.layer_begin[i + 1]; ++v) {
-      s.vertex_cost[static_cast<std::size_t>(v)] =
-          i == 0 ? 0.0 : vertex_cost(w, vertex_terms_at(s, s.vertices[static_cast<std::size_t>(v)], s.direction[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::span<const TurnBranch> branches = s.wrapped.branches(i);
+    for (std::size_t b = 0; b < branches.size(); ++b) {
+      const int first = s.layer_begin[i] + branches[b].first;
+      const double cost =
+          i == 0 ? 0.0 : vertex_cost(w, vertex_terms_at(s, s.vertices[static_cast<std::size_t>(first)], s.direction[i]));
+      s.branch_cost[s.wrapped.branch_begin(i) + b] = cost;
+      std::fill_n(s.vertex_cost.begin() + first, branches[b].count, cost);
     }
   }
+}
+
+// shortest_wrapped_path's edge cost is w·squared_distance, O1's; another edge objective would
+// need its own bounds there.
+constexpr bool joint_motion_is_the_only_edge_objective() {
+  for (const ObjectiveDefinition& d : kObjectives) {
+    if (d.kind == TermKind::edge && d.objective != Objective::joint_motion) return false;
+  }
+  return true;
+}
+static_assert(joint_motion_is_the_only_edge_objective());
+
+double wrapped_search(State& s, std::span<int> path, std::size_t first_layer) {
+  return shortest_wrapped_path(s.wrapped, s.branch_cost, s.problem->weights()[Objective::joint_motion],
+                               s.wrapped_workspace, path, first_layer);
 }
 
 // Vertex and edge costs of the IK graph held in s.vertices / s.layer_begin / s.vertex_cost.
@@ -380,21 +411,120 @@ struct PathCosts {
   }
 };
 
+// The IK graph's lazy search, from the IK solutions onwards, with the checks remembered in
+// `graph` (WrappedGraph: shared by turn variants; LazyGraph: each variant on its own) and
+// search(path, first_layer) as lazy_search takes it. `cost`: Cost(C) so far (unreachable
+// waypoints).
+template <typename Graph, typename Search>
+Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame::GridGrasp& g,
+                           const EvaluationOptions& options, int cost, GraspReport* report) {
+  const Problem& problem = *s.problem;
+  const std::size_t n = problem.waypoint_count();
+  const auto& model = problem.collision_model();
+  // The IK graph holds every solution; a vertex's collision check waits until a candidate
+  // path runs through it. Eagerly, all at once, only when an unreachable waypoint has already
+  // made the grasp infeasible (Cost(C) then needs just whether each other waypoint has a free
+  // solution) or when a report wants every count.
+  auto vertex_check = [&](std::size_t i, int v) { return vertex_free(s, i, v, nullptr); };
+  if (cost > 0 || report) {
+    for (std::size_t i = 0; i < n; ++i) {
+      int free = 0;
+      collision::Contact first_contact;
+      for (int v = 0; v < graph.width(i); ++v) {
+        const bool passes = graph.vertex_passes(
+            i, v, [&](std::size_t, int) { return vertex_free(s, i, v, free == 0 ? &first_contact : nullptr); });
+        if (passes) {
+          ++free;
+          if (!report) break;
+        }
+      }
+      if (graph.width(i) > 0 && free == 0) {
+        cost += 1;
+        s.status[i] = WaypointStatus::colliding;
+      }
+      if (report && graph.width(i) > 0) {
+        report->waypoints[i].free_solutions = free;
+        if (free == 0) {
+          report->waypoints[i].status = WaypointStatus::colliding;
+          report->waypoints[i].contact = model.describe(first_contact);
+        }
+      }
+    }
+    if (cost > 0) return infeasible(cost, report);
+  }
+
+  compute_vertex_costs(s);
+  std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
+
+  // Every search's cost is a lower bound on the total, so the cutoff may end the evaluation
+  // after any of them.
+  const bool has_cutoff = options.cutoff < GraspScore::kInfinityCost;
+  const double position_part = has_cutoff ? position_cost_of(s, g) : 0.0;
+  int checked = 0;
+  auto edge_check = [&](std::size_t i, int u, int v) {
+    ++checked;
+    return edge_free(s, i, u, v, nullptr);
+  };
+  auto stop = [&](double path_cost) { return has_cutoff && !(path_cost + position_part < options.cutoff); };
+  bool stopped = false;
+  const double path_cost = lazy_search(graph, search, vertex_check, edge_check, stop, s.path, &stopped);
+  if (stopped) {
+    Evaluation result;
+    result.score.bounded = true;
+    result.score.total = path_cost + position_part;
+    return result;
+  }
+  if (path_cost == kInfinity && !report) {
+    // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
+    // have a free solution), then, if every waypoint has one, every vertex for the cut count.
+    for (std::size_t i = 0; i < n; ++i) {
+      bool any = false;
+      for (int v = 0; v < graph.width(i) && !any; ++v) any = graph.vertex_passes(i, v, vertex_check);
+      if (!any) {
+        cost += 1;
+        s.status[i] = WaypointStatus::colliding;
+      }
+    }
+    if (cost > 0) return infeasible(cost, report);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int v = 0; v < graph.width(i); ++v) graph.vertex_passes(i, v, vertex_check);
+    }
+  }
+  if (report) report->edges_checked = checked;
+  if (path_cost == kInfinity) {
+    const int cuts = count_cut_segments(s, graph, report, checked);
+    if (report) report->edges_checked = checked;
+    return infeasible(cuts, report);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    s.chosen[i] = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + s.path[i])];
+  }
+  if (approach_cost(s, g, s.chosen, report) > 0) return infeasible(1, report);
+  Evaluation result = finish_feasible(s, g, path_cost, s.chosen, report);
+  if (report) report->score = result.score;
+  return result;
+}
+
 }  // namespace
 
-double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g) {
+double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
+                   IkGraphSearch search) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
   if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
   fill_poses(s, g, nullptr);
   if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
-  const PathCosts costs{s, problem.weights()};
-  const double path = shortest_layered_path(
-      std::span<const int>(s.layer_begin.data(), n + 1),
-      [&](int i, int v) { return costs.vertex(i, v); },
-      [&](int i, int u, int v) { return costs.edge(i, u, v); },
-      [](int, int, int) { return true; }, s.path_workspace, s.path);
+  double path = 0;
+  if (search == IkGraphSearch::wrapped) {
+    path = wrapped_search(s, s.path, 0);
+  } else {
+    const PathCosts costs{s, problem.weights()};
+    path = shortest_layered_path(
+        std::span<const int>(s.layer_begin.data(), n + 1), [&](int i, int v) { return costs.vertex(i, v); },
+        [&](int i, int u, int v) { return costs.edge(i, u, v); }, [](int, int, int) { return true; },
+        s.path_workspace, s.path);
+  }
   return path + position_cost_of(s, g);
 }
 
@@ -403,7 +533,6 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
                     GraspReport* report) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
-  const auto& model = problem.collision_model();
   if (report) {
     *report = GraspReport{};
     report->waypoints.resize(n);
@@ -433,95 +562,19 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     }
   }
 
-  // The IK graph holds every solution; a vertex's collision check waits until a candidate
-  // path runs through it. Eagerly, all at once, only when an unreachable waypoint has already
-  // made the grasp infeasible (Cost(C) then needs just whether each other waypoint has a free
-  // solution) or when a report wants every count.
   const std::span<const int> layers(s.layer_begin.data(), n + 1);
+  if (options.search == IkGraphSearch::wrapped) {
+    auto search = [&](std::span<int> path, std::size_t first_layer) { return wrapped_search(s, path, first_layer); };
+    return search_ik_graph(s, s.wrapped, search, g, options, cost, report);
+  }
   s.graph.reset(layers);
-  auto vertex_check = [&](std::size_t i, int v) { return vertex_free(s, i, v, nullptr); };
-  if (cost > 0 || report) {
-    for (std::size_t i = 0; i < n; ++i) {
-      int free = 0;
-      collision::Contact first_contact;
-      for (int v = 0; v < s.graph.width(i); ++v) {
-        const bool passes = s.graph.vertex_passes(
-            i, v, [&](std::size_t, int) { return vertex_free(s, i, v, free == 0 ? &first_contact : nullptr); });
-        if (passes) {
-          ++free;
-          if (!report) break;
-        }
-      }
-      if (s.graph.width(i) > 0 && free == 0) {
-        cost += 1;
-        s.status[i] = WaypointStatus::colliding;
-      }
-      if (report && s.graph.width(i) > 0) {
-        report->waypoints[i].free_solutions = free;
-        if (free == 0) {
-          report->waypoints[i].status = WaypointStatus::colliding;
-          report->waypoints[i].contact = model.describe(first_contact);
-        }
-      }
-    }
-    if (cost > 0) return infeasible(cost, report);
-  }
-
-  const ObjectiveVector& w = problem.weights();
-  compute_vertex_costs(s);
-  std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
-  const PathCosts costs{s, w};
-  auto vertex_cost = [&](int i, int v) { return costs.vertex(i, v); };
-  auto edge_cost = [&](int i, int u, int v) { return costs.edge(i, u, v); };
-
-  // Every search's cost is a lower bound on the total, so the cutoff may end the evaluation
-  // after any of them.
-  const bool has_cutoff = options.cutoff < GraspScore::kInfinityCost;
-  const double position_part = has_cutoff ? position_cost_of(s, g) : 0.0;
-  int checked = 0;
-  auto edge_check = [&](std::size_t i, int u, int v) {
-    ++checked;
-    return edge_free(s, i, u, v, nullptr);
+  const PathCosts costs{s, problem.weights()};
+  auto search = [&](std::span<int> path, std::size_t) {
+    return shortest_layered_path(
+        layers, [&](int i, int v) { return costs.vertex(i, v); }, [&](int i, int u, int v) { return costs.edge(i, u, v); },
+        [&](int i, int u, int v) { return s.graph.usable(static_cast<std::size_t>(i), u, v); }, s.path_workspace, path);
   };
-  auto stop = [&](double path_cost) { return has_cutoff && !(path_cost + position_part < options.cutoff); };
-  bool stopped = false;
-  const double path_cost =
-      lazy_layered_search(s.graph, vertex_cost, edge_cost, vertex_check, edge_check, stop, s.path_workspace, s.path, &stopped);
-  if (stopped) {
-    Evaluation result;
-    result.score.bounded = true;
-    result.score.total = path_cost + position_part;
-    return result;
-  }
-  if (path_cost == kInfinity && !report) {
-    // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
-    // have a free solution), then, if every waypoint has one, every vertex for the cut count.
-    for (std::size_t i = 0; i < n; ++i) {
-      bool any = false;
-      for (int v = 0; v < s.graph.width(i) && !any; ++v) any = s.graph.vertex_passes(i, v, vertex_check);
-      if (!any) {
-        cost += 1;
-        s.status[i] = WaypointStatus::colliding;
-      }
-    }
-    if (cost > 0) return infeasible(cost, report);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int v = 0; v < s.graph.width(i); ++v) s.graph.vertex_passes(i, v, vertex_check);
-    }
-  }
-  if (report) report->edges_checked = checked;
-  if (path_cost == kInfinity) {
-    const int cuts = count_cut_segments(s, report, checked);
-    if (report) report->edges_checked = checked;
-    return infeasible(cuts, report);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    s.chosen[i] = s.vertices[static_cast<std::size_t>(s.layer_begin[i] + s.path[i])];
-  }
-  if (approach_cost(s, g, s.chosen, report) > 0) return infeasible(1, report);
-  Evaluation result = finish_feasible(s, g, path_cost, s.chosen, report);
-  if (report) report->score = result.score;
-  return result;
+  return search_ik_graph(s, s.graph, search, g, options, cost, report);
 }
 
 ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp& g, const kinematics::Joints& grasp_q,

@@ -18,9 +18,12 @@
 // waypoints (less than 1 µm) there is no direction to move in and αᵢ counts 0.
 // Total = min over paths (w1·O1 + w3·O3) + w2·O2.
 //
-// The path: the IK graph holds every IK solution of each waypoint; the cheapest path is found
-// by one forward pass over the layers, then its vertices (configuration checks) and its
-// segments (joint-space motion at the collision model's resolution) are checked. A failed
+// The path: the IK graph holds every IK solution of each waypoint, each turn variant of a
+// configuration (a joint a whole turn further round) a vertex of its own; the cheapest path is
+// found by a forward pass over the layers (wrapped_path.hpp), then its vertices (configuration
+// checks) and its segments (joint-space motion at the collision model's resolution) are checked.
+// The turn variants of one configuration share its check and its vertex cost (one Jacobian),
+// and the motions between two configurations that differ by the same turns share one check. A failed
 // vertex or edge is removed and the search repeated, until the cheapest path passes or none
 // is left — so only vertices and edges on candidate paths are ever checked, and the path found
 // is the cheapest through collision-free vertices and passing edges. Only when an unreachable
@@ -152,8 +155,22 @@ class Problem {
   std::vector<std::uint8_t> section_fits_;
 };
 
+/// How the IK graph is searched. Its vertices are every IK solution, turn variants included
+/// (kinematics/ik.hpp: the same pose with a joint whole turns further round), so that the path
+/// chooses the wrap; both searches give a vertex the cost of its branch's first variant.
+enum class IkGraphSearch {
+  /// Collision checks shared by the variants of one configuration, and of one motion between
+  /// two, and the exact pruned search of wrapped_path.hpp: the one to use.
+  wrapped,
+  /// Every variant and edge checked on its own, and the dense pass over all k² edges of each
+  /// layer pair: the reference `wrapped` is tested against (the same scores and paths), far
+  /// slower on a robot with many turn variants.
+  dense,
+};
+
 struct EvaluationOptions {
   bool single_ik = false;
+  IkGraphSearch search = IkGraphSearch::wrapped;
   /// Stops the evaluation as soon as the cost of a path search (a lower bound on the total, since
   /// checks only ever remove vertices and edges) plus w2·O2 is not below this, and returns that
   /// bound as `total` with GraspScore::bounded set: the grasp cannot beat a feasible incumbent
@@ -203,7 +220,8 @@ EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept;
 /// w2·O2. Removing vertices and edges can only make the cheapest path dearer, so a feasible
 /// grasp's total is never below it. Returns GraspScore::kInfinityCost when a waypoint has no IK
 /// solution (the grasp is infeasible).
-double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g);
+double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
+                   IkGraphSearch search = IkGraphSearch::wrapped);
 
 /// The approach request (approach.hpp) of grasp `g` with `grasp_q` at waypoint 0 and
 /// `release_q` at the last waypoint.

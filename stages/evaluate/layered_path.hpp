@@ -159,6 +159,36 @@ class LazyGraph {
   std::vector<std::size_t> edge_begin_;
 };
 
+/// The lazy search on any graph that remembers its checks as LazyGraph does (LazyGraph,
+/// WrappedGraph in wrapped_path.hpp): search(path, first_layer) → cost fills `path` with the
+/// cheapest path through the vertices and edges not known to fail and returns its cost
+/// (kInfinity: none); first_layer is the first layer whose costs may have changed since its
+/// previous call (0 on the first call). Otherwise as lazy_layered_search.
+template <typename Graph, typename Search, typename VertexCheck, typename EdgeCheck, typename Stop>
+double lazy_search(Graph& graph, Search&& search, VertexCheck&& vertex_check, EdgeCheck&& edge_check, Stop&& stop,
+                   std::span<int> path, bool* stopped) {
+  const std::size_t n = graph.layer_count();
+  if (stopped) *stopped = false;
+  std::size_t first_layer = 0;
+  while (true) {
+    const double cost = search(path, first_layer);
+    if (cost == kInfinity) return kInfinity;
+    if (stop(cost)) {
+      if (stopped) *stopped = true;
+      return cost;
+    }
+    std::size_t failed = n;  // the layer of the first vertex, then edge, that fails
+    for (std::size_t i = 0; i < n && failed == n; ++i) {
+      if (!graph.vertex_passes(i, path[i], vertex_check)) failed = i;
+    }
+    for (std::size_t i = 1; i < n && failed == n; ++i) {
+      if (!graph.edge_passes(i, path[i - 1], path[i], edge_check)) failed = i;
+    }
+    if (failed == n) return cost;
+    first_layer = failed;
+  }
+}
+
 /// The cheapest path of `graph` through vertices and edges that pass vertex_check(i, v) and
 /// edge_check(i, u, v) (both → bool, each called at most once per vertex or edge over the
 /// graph's life, as LazyGraph remembers), with the costs of shortest_layered_path. Fills `path`
@@ -169,30 +199,21 @@ template <typename VertexCost, typename EdgeCost, typename VertexCheck, typename
 double lazy_layered_search(LazyGraph& graph, VertexCost&& vertex_cost, EdgeCost&& edge_cost, VertexCheck&& vertex_check,
                            EdgeCheck&& edge_check, Stop&& stop, LayeredPathWorkspace& ws, std::span<int> path,
                            bool* stopped) {
-  const std::size_t n = graph.layer_count();
   auto usable = [&](int i, int u, int v) { return graph.usable(static_cast<std::size_t>(i), u, v); };
-  if (stopped) *stopped = false;
-  while (true) {
-    const double cost = shortest_layered_path(graph.layers(), vertex_cost, edge_cost, usable, ws, path);
-    if (cost == kInfinity) return kInfinity;
-    if (stop(cost)) {
-      if (stopped) *stopped = true;
-      return cost;
-    }
-    bool all_pass = true;
-    for (std::size_t i = 0; i < n && all_pass; ++i) all_pass = graph.vertex_passes(i, path[i], vertex_check);
-    for (std::size_t i = 1; i < n && all_pass; ++i) all_pass = graph.edge_passes(i, path[i - 1], path[i], edge_check);
-    if (all_pass) return cost;
-  }
+  auto search = [&](std::span<int> p, std::size_t) {
+    return shortest_layered_path(graph.layers(), vertex_cost, edge_cost, usable, ws, p);
+  };
+  return lazy_search(graph, search, vertex_check, edge_check, stop, path, stopped);
 }
 
-/// The layer pairs that no path can cross, once every vertex of `graph` is checked: forward
+/// The layer pairs that no path can cross, once every vertex of `graph` (a LazyGraph or a
+/// WrappedGraph) is checked: forward
 /// reachability over the passing vertices through passing edges (unknown edges are checked
 /// with edge_check(i, u, v), in the order v, then u, until one reaches v); where it dies at layer
 /// i, the pair i − 1 → i is cut, on_cut(i) is called and reachability restarts from layer i's
 /// passing vertices. Returns the number of cut pairs. `reachable` is scratch.
-template <typename EdgeCheck, typename OnCut>
-int count_cut_layers(LazyGraph& graph, EdgeCheck&& edge_check, OnCut&& on_cut, std::vector<std::uint8_t>& reachable) {
+template <typename Graph, typename EdgeCheck, typename OnCut>
+int count_cut_layers(Graph& graph, EdgeCheck&& edge_check, OnCut&& on_cut, std::vector<std::uint8_t>& reachable) {
   const std::span<const int> layers = graph.layers();
   const std::size_t n = graph.layer_count();
   reachable.assign(static_cast<std::size_t>(layers[n]), 0);

@@ -11,8 +11,6 @@ namespace {
 
 // Solutions this close outside a limit are rounding at the limit and are clamped onto it.
 constexpr double kLimitTolerance = 1e-12;
-// At most this many values 2π apart fit one joint: load refuses ranges wider than 6π.
-constexpr int kMaxTurnVariants = 4;
 
 double angular_distance(double a, double b) {
   const double d = std::fabs(a - b);
@@ -57,6 +55,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
 
   ArmJoints distinct[AnalyticSolutions::kCapacity];
   int distinct_count = 0;
+  int branches_out = 0;  // distinct branches with a solution within the limits
   for (int s = 0; s < raw.count; ++s) {
     const ArmJoints& branch = raw.q[static_cast<std::size_t>(s)];
     bool duplicate = false;
@@ -82,6 +81,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
       reachable = n > 0;
     }
     if (!reachable) continue;
+    const auto branch_number = static_cast<std::uint8_t>(branches_out++);
 
     int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
     for (;;) {
@@ -89,9 +89,14 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
         out.truncated = true;
         return;
       }
+      SolutionTurns& turns = out.turns[static_cast<std::size_t>(out.count)];
       Joints& q = out.q[static_cast<std::size_t>(out.count++)];
       q = Joints(robot.joint_count());
-      for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = variants[j][index[j]];
+      turns.branch = branch_number;
+      for (std::size_t j = 0; j < kArmJoints; ++j) {
+        q[j] = variants[j][index[j]];
+        turns.turn[j] = static_cast<std::uint8_t>(index[j]);
+      }
       int j = static_cast<int>(kArmJoints) - 1;
       while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
       if (j < 0) break;

@@ -10,11 +10,24 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <optional>
 
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::kinematics {
+
+/// At most this many values 2π apart fit one joint: load refuses ranges wider than 6π.
+inline constexpr int kMaxTurnVariants = 4;
+
+/// Which solution of solve_ik a configuration is: the geometrically distinct configuration
+/// (analytic branch) it belongs to and, per arm joint, which of that branch's values 2π apart
+/// it takes. Turn variants of one branch are the same robot pose: they differ only in how many
+/// turns a joint has made.
+struct SolutionTurns {
+  std::uint8_t branch = 0;                      ///< 0, 1, 2, … in the order of the solutions
+  std::array<std::uint8_t, kArmJoints> turn{};  ///< per arm joint, 0 = the lowest value
+};
 
 /// All IK solutions of one pose. Fixed capacity so that one buffer per worker thread serves
 /// every call. 512 holds the generic worst case of the shipped robots (UR10e: 8 branches × 2⁵
@@ -22,6 +35,7 @@ namespace pipegrasp::kinematics {
 struct IkSolutions {
   static constexpr int kCapacity = 512;
   std::array<Joints, kCapacity> q;
+  std::array<SolutionTurns, kCapacity> turns;  ///< what solution k is, entry k
   int count = 0;
   bool truncated = false;  ///< true when more solutions existed than kCapacity
 };
@@ -35,7 +49,9 @@ inline constexpr double kDuplicateTolerance = 1e-6;
 /// every value 2πk apart that fits a joint's range is a separate solution (joints whose range
 /// exceeds 2π get several); branches that agree to kDuplicateTolerance are reported once;
 /// unreachable poses give count 0; no NaN. Order: analytic branch order, then the turn variants
-/// in increasing joint values (last joint fastest); the same input gives the same output.
+/// in increasing joint values (last joint fastest): the variants of a branch are consecutive
+/// and, with n_j values for joint j, the variant with turns (t_0 … t_5) is the branch's entry
+/// Σ_j t_j · Π_{l>j} n_l (`turns` says which is which). The same input gives the same output.
 /// Accuracy: each solution reproduces the pose to about 1e-12 m / 1e-12 rad away from
 /// singularities and never worse than the analytic model's agreement with the URDF (1e-9).
 void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept;

@@ -1,0 +1,332 @@
+#include "evaluate/wrapped_path.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace pipegrasp::evaluate {
+namespace {
+
+constexpr std::size_t kJoints = kinematics::kArmJoints;
+constexpr std::size_t kTurns = kinematics::kMaxTurnVariants;
+using Turns = std::array<int, kJoints>;
+
+// Why the bounds are exact. An edge u → v costs fl(c_u + fl(w·S)), S the squared differences
+// d_0 … d_5 summed left to right in floating point, as squared_distance sums them (further
+// joints, such as a rail, add exact zeros). Rounding is monotone, so replacing c_u by a lower
+// cost, or any d_j by a lower one, never raises the result. A subtree whose joints 0 … k are
+// fixed has the partial sum P_k of its edges exactly, and each later d_j is at least m_j, the
+// least squared difference over the subtree's values of joint j; so its edges cost at least
+// fl(c_min + fl(w·B)) for any B ≤ the floating-point sum of P_k, m_{k+1} … m_5. The sum of
+// nonnegative terms in any order is within (1 ± 6ε) of the exact one, so B = fl(P_k + R)·(1 − 1e-12),
+// R the m_j summed from the right, is such a B.
+constexpr double kSlack = 1.0 - 1e-12;
+
+using Source = detail::WrappedSource;
+
+std::size_t square_at(std::size_t j, int ta, int tb) {
+  return (j * kTurns + static_cast<std::size_t>(ta)) * kTurns + static_cast<std::size_t>(tb);
+}
+
+// The search for one target vertex (layer i, local branch b, turns tv): the lowest (cost, index)
+// over the edges into it, as the dense pass's strict < over increasing indices finds it.
+struct Scan {
+  const WrappedGraph& graph;
+  std::size_t layer;
+  int target_branch;
+  const Turns& tv;
+  double weight;
+  bool check_edges;
+  double best = kInfinity;
+  int best_parent = -1;
+  Turns tu{};
+  std::array<double, kJoints + 1> rest{};  // Σ_{j ≥ k} nearest of the current source
+  const Source* source = nullptr;
+
+  void descend(std::size_t k, std::size_t prefix, double partial) {
+    const TurnBranch& from = *source->branch;
+    const int n = from.turns[k];
+    const double* level = source->tree + source->level[k];
+    if (k + 1 == kJoints) {
+      for (int t = 0; t < n; ++t) {
+        const std::size_t offset = prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t);
+        const double reach = level[offset];
+        if (reach == kInfinity) continue;
+        const double c = reach + weight * (partial + source->square[square_at(k, t, tv[k])]);
+        const int u = source->first + static_cast<int>(offset);
+        if (c < best || (c == best && u < best_parent)) {
+          tu[k] = t;
+          if (check_edges &&
+              graph.edge_state(layer, source->local, target_branch, tu, tv) == CheckState::fails) {
+            continue;
+          }
+          best = c;
+          best_parent = u;
+        }
+      }
+      return;
+    }
+    std::array<double, kTurns> bound, sum;
+    std::array<int, kTurns> order;
+    for (int t = 0; t < n; ++t) {
+      const double low = level[prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t)];
+      sum[static_cast<std::size_t>(t)] = partial + source->square[square_at(k, t, tv[k])];
+      bound[static_cast<std::size_t>(t)] =
+          low == kInfinity ? kInfinity : low + weight * ((sum[static_cast<std::size_t>(t)] + rest[k + 1]) * kSlack);
+      order[static_cast<std::size_t>(t)] = t;
+    }
+    for (int a = 1; a < n; ++a) {  // insertion sort of at most kTurns
+      for (int c = a; c > 0 && bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] <
+                                   bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c) - 1])];
+           --c) {
+        std::swap(order[static_cast<std::size_t>(c)], order[static_cast<std::size_t>(c) - 1]);
+      }
+    }
+    for (int o = 0; o < n; ++o) {
+      const int t = order[static_cast<std::size_t>(o)];
+      const double b = bound[static_cast<std::size_t>(t)];
+      if (b == kInfinity || b > best) break;
+      tu[k] = t;
+      descend(k + 1, prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t), sum[static_cast<std::size_t>(t)]);
+    }
+  }
+};
+
+// The subtree minima of the previous layer's branches: level k of branch B holds, per prefix of
+// turns (t_0 … t_k), the lowest cost over the variants that start with it (∞ when none is
+// reachable or the branch fails).
+void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace& ws) {
+  std::vector<Source>& sources = ws.sources;
+  const std::span<const TurnBranch> branches = graph.branches(i);
+  const int layer_first = graph.layers()[i];
+  sources.resize(branches.size());
+  std::size_t size = 0;
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    Source& s = sources[b];
+    s.branch = &branches[b];
+    s.local = static_cast<int>(b);
+    s.first = layer_first + branches[b].first;
+    std::size_t nodes = 1;
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      nodes *= static_cast<std::size_t>(branches[b].turns[k]);
+      s.level[k] = size;
+      size += nodes;
+    }
+  }
+  ws.subtree.resize(size);
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    Source& s = sources[b];
+    const TurnBranch& branch = *s.branch;
+    double* tree = ws.subtree.data();
+    const bool fails = graph.branch_state(i, s.local) == CheckState::fails;
+    std::size_t count = 1;
+    for (std::size_t k = 0; k < kJoints; ++k) count *= static_cast<std::size_t>(branch.turns[k]);
+    double* leaf = tree + s.level[kJoints - 1];
+    for (std::size_t o = 0; o < count; ++o) {
+      leaf[o] = fails || o >= static_cast<std::size_t>(branch.count) ? kInfinity
+                                                                     : ws.cost[static_cast<std::size_t>(s.first) + o];
+    }
+    for (std::size_t k = kJoints - 1; k-- > 0;) {
+      const auto n = static_cast<std::size_t>(branch.turns[k + 1]);
+      const double* below = tree + s.level[k + 1];
+      double* here = tree + s.level[k];
+      count /= n;
+      for (std::size_t p = 0; p < count; ++p) {
+        double low = below[p * n];
+        for (std::size_t t = 1; t < n; ++t) low = std::min(low, below[p * n + t]);
+        here[p] = low;
+      }
+    }
+    double low = kInfinity;
+    for (std::size_t t = 0; t < static_cast<std::size_t>(branch.turns[0]); ++t) low = std::min(low, tree[s.level[0] + t]);
+    s.lowest = low;
+  }
+  for (Source& s : sources) s.tree = ws.subtree.data();
+}
+
+// Every source's squared differences to target branch `to`, per joint and pair of turns, and
+// their least per target turn.
+void fill_squares(const TurnBranch& to, WrappedPathWorkspace& ws) {
+  std::vector<Source>& sources = ws.sources;
+  constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
+  ws.square.resize(sources.size() * kSquares);
+  ws.nearest.resize(sources.size() * kNearest);
+  for (std::size_t b = 0; b < sources.size(); ++b) {
+    Source& s = sources[b];
+    double* square = ws.square.data() + b * kSquares;
+    double* nearest = ws.nearest.data() + b * kNearest;
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      for (int tb = 0; tb < to.turns[j]; ++tb) {
+        double low = kInfinity;
+        for (int ta = 0; ta < s.branch->turns[j]; ++ta) {
+          const double d = s.branch->value[j][static_cast<std::size_t>(ta)] - to.value[j][static_cast<std::size_t>(tb)];
+          const double dd = d * d;
+          square[square_at(j, ta, tb)] = dd;
+          low = std::min(low, dd);
+        }
+        nearest[j * kTurns + static_cast<std::size_t>(tb)] = low;
+      }
+    }
+    s.square = square;
+    s.nearest = nearest;
+  }
+}
+
+}  // namespace
+
+void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinematics::Joints> vertices,
+                         std::span<const kinematics::SolutionTurns> turns) {
+  layers_ = layer_begin;
+  turns_ = turns;
+  const std::size_t n = layer_begin.size() - 1;
+  branches_.clear();
+  branch_begin_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    branch_begin_[i] = branches_.size();
+    for (int v = layer_begin[i]; v < layer_begin[i + 1]; ++v) {
+      const kinematics::SolutionTurns& t = turns[static_cast<std::size_t>(v)];
+      if (v == layer_begin[i] || t.branch != turns[static_cast<std::size_t>(v) - 1].branch) {
+        assert(t.branch == branches_.size() - branch_begin_[i]);
+        TurnBranch branch;
+        branch.first = v - layer_begin[i];
+        branches_.push_back(branch);
+      }
+      TurnBranch& branch = branches_.back();
+      ++branch.count;
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        const int turn = t.turn[j];
+        if (turn >= branch.turns[j]) {
+          branch.turns[j] = turn + 1;
+          branch.value[j][static_cast<std::size_t>(turn)] = vertices[static_cast<std::size_t>(v)][j];
+        }
+      }
+    }
+    for (TurnBranch& branch : branches_) {
+      int stride = 1;
+      for (std::size_t j = kJoints; j-- > 0;) {
+        branch.stride[j] = stride;
+        stride *= branch.turns[j];
+      }
+    }
+  }
+  branch_begin_[n] = branches_.size();
+  branch_state_.assign(branches_.size(), CheckState::unknown);
+
+  for (const std::size_t index : checked_) edge_[index] = CheckState::unknown;
+  checked_.clear();
+  failing_edges_.assign(n, 0);
+  pairs_.clear();
+  pair_begin_.assign(n, 0);
+  std::size_t edges = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    pair_begin_[i] = pairs_.size();
+    for (const TurnBranch& a : branches(i - 1)) {
+      for (const TurnBranch& b : branches(i)) {
+        PairLayout pair;
+        pair.offset = edges;
+        std::size_t stride = 1;
+        for (std::size_t j = kJoints; j-- > 0;) {
+          pair.shift[j] = a.turns[j] - 1;
+          pair.stride[j] = stride;
+          stride *= static_cast<std::size_t>(a.turns[j] + b.turns[j] - 1);
+        }
+        edges += stride;
+        pairs_.push_back(pair);
+      }
+    }
+  }
+  if (edge_.size() < edges) edge_.resize(edges, CheckState::unknown);
+}
+
+std::size_t WrappedGraph::edge_index(std::size_t i, int u, int v) const noexcept {
+  const auto& from = turns_[static_cast<std::size_t>(layers_[i - 1] + u)];
+  const auto& to = turns_[static_cast<std::size_t>(layers_[i] + v)];
+  const PairLayout& pair = pairs_[pair_begin_[i] + from.branch * branches(i).size() + to.branch];
+  std::size_t index = pair.offset;
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    index += static_cast<std::size_t>(to.turn[j] - from.turn[j] + pair.shift[j]) * pair.stride[j];
+  }
+  return index;
+}
+
+double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer) {
+  assert(weight >= 0);
+  const std::span<const int> layers = graph.layers();
+  const std::size_t n = graph.layer_count();
+  const auto total = static_cast<std::size_t>(layers[n]);
+  if (first_layer == 0 || ws.cost.size() != total) {
+    ws.cost.assign(total, kInfinity);
+    ws.parent.assign(total, -1);
+    std::fill(ws.cost.begin(), ws.cost.begin() + layers[1], 0.0);
+    first_layer = 1;
+  }
+  for (std::size_t i = first_layer; i < n; ++i) {
+    build_trees(graph, i - 1, ws);
+    const bool check_edges = graph.has_failing_edge(i);
+    const std::span<const TurnBranch> targets = graph.branches(i);
+    for (std::size_t b = 0; b < targets.size(); ++b) {
+      const TurnBranch& to = targets[b];
+      const int to_first = layers[i] + to.first;
+      const double vertex = branch_cost[graph.branch_begin(i) + b];
+      if (graph.branch_state(i, static_cast<int>(b)) == CheckState::fails) {
+        for (int o = 0; o < to.count; ++o) {
+          ws.cost[static_cast<std::size_t>(to_first + o)] = kInfinity;
+          ws.parent[static_cast<std::size_t>(to_first + o)] = -1;
+        }
+        continue;
+      }
+      fill_squares(to, ws);
+      Turns tv{};
+      auto& order = ws.source_order;
+      order.resize(ws.sources.size());
+      for (int o = 0; o < to.count; ++o) {
+        for (std::size_t j = 0; j < kJoints; ++j) tv[j] = (o / to.stride[j]) % to.turns[j];
+        Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges};
+        std::size_t ordered = 0;
+        for (const Source& s : ws.sources) {
+          if (s.lowest == kInfinity) continue;
+          double rest = 0;
+          for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest[j * kTurns + static_cast<std::size_t>(tv[j])];
+          order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
+        }
+        std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ordered),
+                  [](const auto& a, const auto& c) { return a.first < c.first; });
+        for (std::size_t k = 0; k < ordered; ++k) {
+          if (order[k].first > scan.best) break;
+          scan.source = order[k].second;
+          scan.rest[kJoints] = 0;
+          for (std::size_t j = kJoints; j-- > 0;) {
+            scan.rest[j] = scan.source->nearest[j * kTurns + static_cast<std::size_t>(tv[j])] + scan.rest[j + 1];
+          }
+          scan.descend(0, 0, 0.0);
+        }
+        const auto v = static_cast<std::size_t>(to_first + o);
+        if (scan.best_parent >= 0) {
+          ws.cost[v] = scan.best + vertex;
+          ws.parent[v] = scan.best_parent;
+        } else {
+          ws.cost[v] = kInfinity;
+          ws.parent[v] = -1;
+        }
+      }
+    }
+  }
+  int best_end = -1;
+  double best = kInfinity;
+  for (int v = layers[n - 1]; v < layers[n]; ++v) {
+    if (graph.vertex(n - 1, v - layers[n - 1]) == CheckState::fails) continue;
+    if (ws.cost[static_cast<std::size_t>(v)] < best) {
+      best = ws.cost[static_cast<std::size_t>(v)];
+      best_end = v;
+    }
+  }
+  if (best_end < 0) return kInfinity;
+  int v = best_end;
+  for (std::size_t i = n; i-- > 0;) {
+    path[i] = v - layers[i];
+    v = ws.parent[static_cast<std::size_t>(v)];
+  }
+  return best;
+}
+
+}  // namespace pipegrasp::evaluate

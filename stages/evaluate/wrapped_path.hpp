@@ -1,0 +1,165 @@
+#pragma once
+// The IK graph when joints turn more than once (layered_path.hpp's graph, built from
+// kinematics::solve_ik): every turn variant of an IK solution (the same robot pose with joints a
+// whole number of turns further round) is a vertex of its own, because the path chooses the
+// wrap, but everything that depends on the pose alone is shared by the variants.
+// - A vertex's collision check is its branch's: the variants of one analytic branch are the same
+//   geometry. A vertex cost is given per branch.
+// - An edge's check (the swept motion) is shared by the edges between the same two branches whose
+//   ends differ by the same turns, joint by joint: (u + 2πk_u → v + 2πk_v) is the motion
+//   (u → v + 2π(k_v − k_u)) moved a whole turn, the same motion of the same links.
+// - shortest_wrapped_path finds the path of shortest_layered_path with the edge cost
+//   w·Σ_j (a_j − b_j)² (kinematics::squared_distance, evaluate/objectives.hpp's O1): the same
+//   optimum to the bit, the same path and the same tie-breaking (the lowest vertex index in each
+//   layer), without scanning all k² edges of a layer pair. The squared differences are separable
+//   by joint and a branch's variants are the product of per-joint values, so it searches, per
+//   target vertex, a tree over the predecessor layer (branch, then each joint's turn) with exact
+//   lower bounds in floating point: a subtree is skipped only when its bound exceeds the best
+//   candidate so far, and a bound never exceeds the computed cost of any edge below it (see
+//   wrapped_path.cpp). With 8 branches of 32 variants it evaluates about 20 bounds per target
+//   vertex instead of 256 edges.
+// WrappedGraph keeps the checks a lazy search (layered_path.hpp's lazy_search) makes with
+// LazyGraph's interface, so count_cut_layers and lazy_search take either.
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "evaluate/layered_path.hpp"
+#include "kinematics/ik.hpp"
+
+namespace pipegrasp::evaluate {
+
+/// One analytic branch of a layer and its turn variants: the product of `turns[j]` values per
+/// arm joint, in solve_ik's order.
+struct TurnBranch {
+  int first = 0;  ///< local index of its first variant in the layer
+  int count = 0;  ///< variants present: the whole product unless the IK buffer was truncated
+  std::array<int, kinematics::kArmJoints> turns{};   ///< n_j, values of joint j
+  std::array<int, kinematics::kArmJoints> stride{};  ///< local index step per turn of joint j
+  /// Joint j's value at turn t (rad), t < turns[j].
+  std::array<std::array<double, kinematics::kMaxTurnVariants>, kinematics::kArmJoints> value{};
+};
+
+/// The checks made on one IK graph, shared by turn variants. Reused between graphs: reset()
+/// keeps its storage and clears only what was checked, so a warm graph does not allocate.
+class WrappedGraph {
+ public:
+  /// The graph of the layers `layer_begin` (as shortest_layered_path takes them) whose vertex
+  /// k (global index) is `vertices[k]`, turn variant `turns[k]`; nothing checked. The spans must
+  /// stay valid while the graph is used.
+  void reset(std::span<const int> layer_begin, std::span<const kinematics::Joints> vertices,
+             std::span<const kinematics::SolutionTurns> turns);
+
+  std::span<const int> layers() const noexcept { return layers_; }
+  std::size_t layer_count() const noexcept { return layers_.size() - 1; }
+  int width(std::size_t i) const noexcept { return layers_[i + 1] - layers_[i]; }
+  /// Layer i's branches; global branch index = branch_begin(i) + local index.
+  std::span<const TurnBranch> branches(std::size_t i) const noexcept {
+    return std::span<const TurnBranch>(branches_).subspan(branch_begin_[i], branch_begin_[i + 1] - branch_begin_[i]);
+  }
+  std::size_t branch_begin(std::size_t i) const noexcept { return branch_begin_[i]; }
+  /// What is known of vertex v of layer i: its branch's check.
+  CheckState vertex(std::size_t i, int v) const noexcept { return branch_state_[branch_index(i, v)]; }
+  /// What is known of layer i's local branch b.
+  CheckState branch_state(std::size_t i, int b) const noexcept { return branch_state_[branch_begin_[i] + static_cast<std::size_t>(b)]; }
+  /// Whether some edge into layer i is known to fail.
+  bool has_failing_edge(std::size_t i) const noexcept { return failing_edges_[i] > 0; }
+  /// What is known of the edges from local branch a of layer i − 1 at turns tu to local branch b
+  /// of layer i at turns tv.
+  CheckState edge_state(std::size_t i, int a, int b, const std::array<int, kinematics::kArmJoints>& tu,
+                        const std::array<int, kinematics::kArmJoints>& tv) const noexcept {
+    const PairLayout& pair = pairs_[pair_begin_[i] + static_cast<std::size_t>(a) * branches(i).size() + static_cast<std::size_t>(b)];
+    std::size_t index = pair.offset;
+    for (std::size_t j = 0; j < kinematics::kArmJoints; ++j) {
+      index += static_cast<std::size_t>(tv[j] - tu[j] + pair.shift[j]) * pair.stride[j];
+    }
+    return edge_[index];
+  }
+
+  /// Whether vertex v of layer i passes; checks it with check(i, v) → bool unless its branch is
+  /// known.
+  template <typename Check>
+  bool vertex_passes(std::size_t i, int v, Check&& check) {
+    CheckState& state = branch_state_[branch_index(i, v)];
+    if (state == CheckState::unknown) state = check(i, v) ? CheckState::passes : CheckState::fails;
+    return state == CheckState::passes;
+  }
+  /// Whether edge u → v into layer i passes; checks it with check(i, u, v) → bool unless an edge
+  /// of the same motion is known.
+  template <typename Check>
+  bool edge_passes(std::size_t i, int u, int v, Check&& check) {
+    const std::size_t index = edge_index(i, u, v);
+    CheckState& state = edge_[index];
+    if (state == CheckState::unknown) {
+      state = check(i, u, v) ? CheckState::passes : CheckState::fails;
+      checked_.push_back(index);
+      if (state == CheckState::fails) ++failing_edges_[i];
+    }
+    return state == CheckState::passes;
+  }
+
+ private:
+  // The edges between two branches, by the turns joint j of the target is ahead of the source:
+  // tv_j − tu_j ∈ [−shift_j, n_v,j − 1], index offset + Σ_j (tv_j − tu_j + shift_j)·stride_j.
+  struct PairLayout {
+    std::size_t offset = 0;
+    std::array<int, kinematics::kArmJoints> shift{};
+    std::array<std::size_t, kinematics::kArmJoints> stride{};
+  };
+  std::size_t branch_index(std::size_t i, int v) const noexcept {
+    const auto k = static_cast<std::size_t>(layers_[i] + v);
+    return branch_begin_[i] + turns_[k].branch;
+  }
+  std::size_t edge_index(std::size_t i, int u, int v) const noexcept;
+
+  std::span<const int> layers_;
+  std::span<const kinematics::SolutionTurns> turns_;
+  std::vector<TurnBranch> branches_;
+  std::vector<std::size_t> branch_begin_;  // per layer, plus the end
+  std::vector<CheckState> branch_state_;   // per global branch
+  std::vector<PairLayout> pairs_;          // per layer pair, (a, b) row-major
+  std::vector<std::size_t> pair_begin_;    // per layer i ≥ 1
+  std::vector<CheckState> edge_;           // per edge motion; unknown except at checked_
+  std::vector<std::size_t> checked_;
+  std::vector<int> failing_edges_;         // per layer i ≥ 1
+};
+
+namespace detail {
+/// One branch of the previous layer as the search for one target branch sees it.
+struct WrappedSource {
+  const TurnBranch* branch = nullptr;
+  int local = 0;                    ///< its local branch index
+  int first = 0;                    ///< global index of its first variant
+  const double* tree = nullptr;     ///< its subtree minima, level k (joints 0 … k fixed) at tree + level[k]
+  std::array<std::size_t, kinematics::kArmJoints> level{};
+  const double* square = nullptr;   ///< (a − b)² at [j][t_a][t_b], b the target branch's values
+  const double* nearest = nullptr;  ///< min over t_a of (a − b)² at [j][t_b]
+  double lowest = kInfinity;        ///< the lowest cost of its variants
+};
+}  // namespace detail
+
+/// Scratch for shortest_wrapped_path, reused between calls (no allocation once grown).
+struct WrappedPathWorkspace {
+  std::vector<double> cost;       ///< best cost to each vertex, by global vertex index
+  std::vector<int> parent;        ///< previous vertex (global index) on that best path
+  std::vector<double> subtree;    ///< the previous layer's lowest cost per (branch, turns prefix)
+  std::vector<double> square;     ///< per (previous branch, joint, turn, target turn): (a − b)²
+  std::vector<double> nearest;    ///< per (previous branch, joint, target turn): min over a
+  std::vector<detail::WrappedSource> sources;
+  std::vector<std::pair<double, const detail::WrappedSource*>> source_order;
+};
+
+/// The cheapest path of `graph` through vertices and edges not known to fail, with vertex cost
+/// branch_cost[g] for every variant of global branch g (layer 0's are not counted) and edge cost
+/// weight · kinematics::squared_distance(u, v) (weight ≥ 0): exactly shortest_layered_path's
+/// result (cost, path, ties) on the same graph. Layers before `first_layer` keep their costs
+/// from the previous call with `ws` (pass 0 the first time, and whenever the graph was reset):
+/// a lazy search that just dropped a vertex or an edge of layer i only recomputes from there.
+/// Returns kInfinity (path untouched) when no path exists.
+double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer = 0);
+
+}  // namespace pipegrasp::evaluate
