@@ -200,7 +200,8 @@ void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinem
         }
       }
     }
-    for (TurnBranch& branch : branches_) {
+    for (std::size_t b = branch_begin_[i]; b < branches_.size(); ++b) {
+      TurnBranch& branch = branches_[b];
       int stride = 1;
       for (std::size_t j = kJoints; j-- > 0;) {
         branch.stride[j] = stride;
