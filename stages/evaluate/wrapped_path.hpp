@@ -16,8 +16,8 @@
 //   target vertex, a tree over the predecessor layer (branch, then each joint's turn) with exact
 //   lower bounds in floating point: a subtree is skipped only when its bound exceeds the best
 //   candidate so far, and a bound never exceeds the computed cost of any edge below it (see
-//   wrapped_path.cpp). With 8 branches of 32 variants it evaluates about 20 bounds per target
-//   vertex instead of 256 edges.
+//   wrapped_path.cpp). On the UR10e's Pipe1 (8 branches of 32 variants per waypoint) it costs
+//   about 1,100 instructions per target vertex, against 256 edges for the dense pass.
 // WrappedGraph keeps the checks a lazy search (layered_path.hpp's lazy_search) makes with
 // LazyGraph's interface, so count_cut_layers and lazy_search take either.
 
