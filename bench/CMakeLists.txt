@@ -10,6 +10,12 @@ foreach(stage frame kinematics collision fea evaluate)
   endif()
 endforeach()
 
+# The all-solutions IK as it was, timed beside today's (reference/ik_before.hpp).
+if(TARGET kinematics_bench)
+  target_sources(kinematics_bench PRIVATE reference/ik_before.cpp)
+  target_include_directories(kinematics_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
 # The memo store is not a stage but gets the same kind of benchmark.
 # It also measures the record encodings of pipeline/cache_keys.cpp, compiled in.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cache_bench.cpp AND TARGET pipegrasp_cache AND TARGET pipegrasp_evaluate)

@@ -1,6 +1,7 @@
 // Micro-benchmarks of the kinematics stage on the shipped robots. Each iteration handles one
 // pose or configuration from a pool of 1024 random reachable ones (fixed seed), so the times
-// are per call, averaged over varied inputs.
+// are per call, averaged over varied inputs. The *Before benchmarks time the OPW closed form as it
+// was before its branches shared their trigonometry (bench/reference/), for the side-by-side.
 //   kinematics_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -13,6 +14,7 @@
 
 #include "kinematics/ik.hpp"
 #include "kinematics/robot.hpp"
+#include "reference/ik_before.hpp"
 
 namespace {
 
@@ -50,13 +52,14 @@ const Fixture& fixture(const std::string& name) {
   return *slot;
 }
 
-void BM_IkAllSolutions(benchmark::State& state, const std::string& name) {
+template <auto solve>
+void ik_all_solutions(benchmark::State& state, const std::string& name) {
   const Fixture& f = fixture(name);
   auto solutions = std::make_unique<IkSolutions>();
   std::size_t i = 0;
   long total = 0;
   for (auto _ : state) {
-    solve_ik(f.robot, f.poses[i++ % kPool], *solutions);
+    solve(f.robot, f.poses[i++ % kPool], *solutions);
     benchmark::DoNotOptimize(solutions->count);
     total += solutions->count;
   }
@@ -64,19 +67,38 @@ void BM_IkAllSolutions(benchmark::State& state, const std::string& name) {
       benchmark::Counter(static_cast<double>(total), benchmark::Counter::kAvgIterations);
 }
 
-void BM_AnalyticBranches(benchmark::State& state, const std::string& name) {
-  // The closed form alone (≤ 8 branches, no limits, no turn variants).
+void BM_IkAllSolutions(benchmark::State& state, const std::string& name) {
+  ik_all_solutions<solve_ik>(state, name);
+}
+void BM_IkAllSolutionsBefore(benchmark::State& state, const std::string& name) {
+  ik_all_solutions<pipegrasp::reference::solve_ik_before>(state, name);
+}
+
+// The closed form alone (≤ 8 branches, no limits, no turn variants).
+template <typename Solve>
+void analytic_branches(benchmark::State& state, const std::string& name, Solve&& solve) {
   const Fixture& f = fixture(name);
-  const Eigen::Isometry3d base_T_world = f.robot.world_T_base().inverse(Eigen::Isometry);
-  const Eigen::Isometry3d tcp_T_flange = f.robot.flange_T_tcp().inverse(Eigen::Isometry);
   std::vector<Eigen::Isometry3d> flanges;
-  for (const auto& pose : f.poses) flanges.push_back(base_T_world * pose * tcp_T_flange);
+  for (const auto& pose : f.poses) flanges.push_back(f.robot.base_T_world() * pose * f.robot.tcp_T_flange());
   AnalyticSolutions raw;
   std::size_t i = 0;
   for (auto _ : state) {
-    analytic_inverse(f.robot.analytic_model(), flanges[i++ % kPool], raw);
+    solve(flanges[i++ % kPool], raw);
     benchmark::DoNotOptimize(raw.count);
   }
+}
+
+void BM_AnalyticBranches(benchmark::State& state, const std::string& name) {
+  const Robot& robot = fixture(name).robot;
+  analytic_branches(state, name, [&](const Eigen::Isometry3d& flange, AnalyticSolutions& raw) {
+    analytic_inverse(robot.analytic_model(), flange, raw);
+  });
+}
+void BM_AnalyticBranchesBefore(benchmark::State& state, const std::string& name) {
+  const OpwModel& model = std::get<OpwModel>(fixture(name).robot.analytic_model());
+  analytic_branches(state, name, [&](const Eigen::Isometry3d& flange, AnalyticSolutions& raw) {
+    pipegrasp::reference::opw_inverse_before(model, flange, raw);
+  });
 }
 
 void BM_Fk(benchmark::State& state, const std::string& name) {
@@ -127,8 +149,14 @@ void BM_NumericIk(benchmark::State& state, const std::string& name) {
   BENCHMARK_CAPTURE(fn, kuka_kr6_r700_sixx, std::string("kuka_kr6_r700_sixx")); \
   BENCHMARK_CAPTURE(fn, ur10e, std::string("ur10e"))
 
+#define PIPEGRASP_OPW_BENCH(fn)                                         \
+  BENCHMARK_CAPTURE(fn, abb_irb2400_10, std::string("abb_irb2400_10")); \
+  BENCHMARK_CAPTURE(fn, kuka_kr6_r700_sixx, std::string("kuka_kr6_r700_sixx"))
+
 PIPEGRASP_ROBOT_BENCH(BM_IkAllSolutions);
+PIPEGRASP_OPW_BENCH(BM_IkAllSolutionsBefore);
 PIPEGRASP_ROBOT_BENCH(BM_AnalyticBranches);
+PIPEGRASP_OPW_BENCH(BM_AnalyticBranchesBefore);
 PIPEGRASP_ROBOT_BENCH(BM_Fk);
 PIPEGRASP_ROBOT_BENCH(BM_Jacobian);
 PIPEGRASP_ROBOT_BENCH(BM_LinkPoses);

@@ -48,10 +48,10 @@ Eigen::Isometry3d forward(const OpwParameters& p, const double (&t)[kArmJoints])
   return pose;
 }
 
-// Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3).
-void opw_wrist(const OpwModel& m, double t1, double t2, double t3, const Eigen::Matrix3d& r,
-               AnalyticSolutions& out) {
-  const double c1 = std::cos(t1), s1 = std::sin(t1);
+// Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3);
+// c1, s1 are cos θ1, sin θ1, shared by the two elbow branches of a shoulder branch.
+void opw_wrist(const OpwModel& m, double t1, double c1, double s1, double t2, double t3,
+               const Eigen::Matrix3d& r, AnalyticSolutions& out) {
   const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
   Eigen::Matrix3d r0c;
   r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
@@ -73,6 +73,11 @@ void opw_wrist(const OpwModel& m, double t1, double t2, double t3, const Eigen::
   emit(m, b, out);
 }
 
+// The branches share what they can, and every shared value is the one a separate evaluation
+// would give, bit for bit (the solutions feed every figure of a result): cos θ1 and sin θ1 per
+// shoulder branch; sin δ and cos δ of the elbow angle, since sin(−δ) = −sin δ, cos(−δ) = cos δ
+// and atan2(−y, x) = −atan2(y, x) exactly in IEEE arithmetic as glibc rounds them; and for
+// b = 0 the shoulder offsets atan2(0, ±n), which are exactly 0 and π.
 void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
   const OpwParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
@@ -85,7 +90,9 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
   const double n = std::sqrt(n2);
   const double phi = std::atan2(c.y(), c.x());
   // Branch i: the arm plane faces the wrist centre; branch ii: it reaches over backwards.
-  const double theta1[2] = {phi - std::atan2(p.b, n), phi - std::atan2(p.b, -n)};
+  const bool no_lateral_offset = p.b == 0.0 && !std::signbit(p.b);
+  const double theta1[2] = {no_lateral_offset ? phi : phi - std::atan2(p.b, n),
+                            no_lateral_offset ? phi - kPi : phi - std::atan2(p.b, -n)};
   const double ux[2] = {n - p.a1, -n - p.a1};
   const double uz = c.z() - p.c1;
   const double k2 = p.a2 * p.a2 + p.c3 * p.c3;
@@ -97,11 +104,10 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
     if (!clamp_unit(cos_delta)) continue;
     const double d = std::acos(cos_delta);
     const double reach_angle = std::atan2(ux[i], uz);
-    for (const double delta : {d, -d}) {
-      const double t3 = delta - psi3;
-      const double t2 = reach_angle - std::atan2(k * std::sin(delta), p.c2 + k * std::cos(delta));
-      opw_wrist(m, theta1[i], t2, t3, r, out);
-    }
+    const double elbow = std::atan2(k * std::sin(d), p.c2 + k * std::cos(d));
+    const double c1 = std::cos(theta1[i]), s1 = std::sin(theta1[i]);
+    opw_wrist(m, theta1[i], c1, s1, reach_angle - elbow, d - psi3, r, out);
+    opw_wrist(m, theta1[i], c1, s1, reach_angle + elbow, -d - psi3, r, out);
   }
 }
 

@@ -49,9 +49,7 @@ Joints clamp_to_limits(const Robot& robot, Joints q) {
 void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept {
   out.count = 0;
   out.truncated = false;
-  const Eigen::Isometry3d base_T_flange = robot.world_T_base().inverse(Eigen::Isometry) *
-                                          world_T_tcp *
-                                          robot.flange_T_tcp().inverse(Eigen::Isometry);
+  const Eigen::Isometry3d base_T_flange = robot.base_T_world() * world_T_tcp * robot.tcp_T_flange();
   AnalyticSolutions raw;
   analytic_inverse(robot.analytic_model(), base_T_flange, raw);
 

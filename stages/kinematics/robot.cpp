@@ -621,6 +621,8 @@ void Robot::rebuild_fast_path() {
   last_T_flange_ = pending;
   last_T_tcp_ = pending * flange_T_tcp_;
   world_T_joint0_ = world_T_base_ * base_T_joint0_;
+  base_T_world_ = world_T_base_.inverse(Eigen::Isometry);
+  tcp_T_flange_ = flange_T_tcp_.inverse(Eigen::Isometry);
 }
 
 // ----- queries -----------------------------------------------------------------------------------

@@ -80,6 +80,9 @@ class Robot {
   const Eigen::Isometry3d& mounting() const noexcept { return mounting_; }  ///< mount_T_base
   const Eigen::Isometry3d& world_T_base() const noexcept { return world_T_base_; }
   const Eigen::Isometry3d& flange_T_tcp() const noexcept { return flange_T_tcp_; }
+  /// world_T_base().inverse() and flange_T_tcp().inverse(), computed once for the IK.
+  const Eigen::Isometry3d& base_T_world() const noexcept { return base_T_world_; }
+  const Eigen::Isometry3d& tcp_T_flange() const noexcept { return tcp_T_flange_; }
   const AnalyticModel& analytic_model() const noexcept { return model_; }
   const ControllerConvention& controller() const noexcept { return controller_; }
 
@@ -146,6 +149,8 @@ class Robot {
   Eigen::Isometry3d world_T_joint0_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_T_flange_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_T_tcp_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_T_world_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d tcp_T_flange_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace pipegrasp::kinematics

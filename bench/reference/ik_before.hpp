@@ -1,0 +1,19 @@
+#pragma once
+// The all-solutions IK of the OPW family as it was before the closed form shared its sines,
+// cosines and arc tangents between branches: kept so that the kinematics benchmark can time
+// both side by side and a test can check that the two return bit-identical solutions (every
+// figure of a result depends on them). Not used by pipegrasp itself.
+
+#include "kinematics/ik.hpp"
+
+namespace pipegrasp::reference {
+
+/// kinematics::analytic_inverse of an OPW model, as before.
+void opw_inverse_before(const kinematics::OpwModel& model, const Eigen::Isometry3d& base_T_flange,
+                        kinematics::AnalyticSolutions& out) noexcept;
+
+/// kinematics::solve_ik as before, for a robot with an OPW model (UR robots: count 0).
+void solve_ik_before(const kinematics::Robot& robot, const Eigen::Isometry3d& world_T_tcp,
+                     kinematics::IkSolutions& out) noexcept;
+
+}  // namespace pipegrasp::reference

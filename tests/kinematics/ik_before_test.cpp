@@ -1,0 +1,99 @@
+// The closed form shares its trigonometry between branches (stages/kinematics/analytic.cpp);
+// every solution must still be the one the former, branch-by-branch evaluation gave, bit for
+// bit, since every figure of a result depends on them. The former implementation is kept in
+// bench/reference/ for the kinematics benchmark's side-by-side.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+#include "core/pose.hpp"
+#include "reference/ik_before.hpp"
+#include "test_support.hpp"
+
+namespace pipegrasp::kinematics {
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Compares both closed forms on `pose`; returns the number of branches.
+int expect_same_branches(const OpwModel& m, const Eigen::Isometry3d& pose, const char* what) {
+  AnalyticSolutions now, before;
+  analytic_inverse(AnalyticModel(m), pose, now);
+  reference::opw_inverse_before(m, pose, before);
+  EXPECT_EQ(now.count, before.count) << what;
+  for (int s = 0; s < std::min(now.count, before.count); ++s) {
+    for (std::size_t j = 0; j < kArmJoints; ++j) {
+      const double a = now.q[static_cast<std::size_t>(s)][j], b = before.q[static_cast<std::size_t>(s)][j];
+      if (!same_bits(a, b)) {
+        ADD_FAILURE() << what << ": branch " << s << " joint " << j << ": " << a << " against " << b;
+        return now.count;
+      }
+    }
+  }
+  return now.count;
+}
+
+// Random configurations over the whole circle (not only within the limits) and the
+// singular families: wrist (θ5 = 0), stretched elbow, wrist centre on axis 1.
+void compare_on(const OpwModel& m, std::uint64_t seed, int samples, const char* what) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  long branches = 0;
+  for (int n = 0; n < samples; ++n) {
+    ArmJoints theta;
+    for (double& v : theta) v = angle(rng);
+    switch (n % 8) {
+      case 1: theta[4] = 0.0; break;
+      case 2: theta[4] = 1e-13; break;
+      case 3: theta[2] = -std::atan2(m.geometry.a2, m.geometry.c3); break;
+      default: break;
+    }
+    ArmJoints q;
+    for (std::size_t i = 0; i < kArmJoints; ++i) q[i] = (theta[i] + m.offset[i]) * m.sign[i];
+    Eigen::Isometry3d pose = analytic_forward(AnalyticModel(m), q);
+    if (n % 8 == 4) {  // the wrist centre onto axis 1
+      const Eigen::Vector3d centre = pose.translation() - m.geometry.c4 * pose.linear().col(2);
+      pose.translation() -= Eigen::Vector3d(centre.x(), centre.y(), 0.0);
+    }
+    branches += expect_same_branches(m, pose, what);
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_GT(branches, 4L * samples) << what;  // most poses have several branches
+}
+
+TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
+  for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+    compare_on(std::get<OpwModel>(test::shipped(name).analytic_model()), 41, 100000, name);
+  }
+  OpwModel lateral;  // b ≠ 0: the shoulder offsets are computed, not taken as 0 and π
+  lateral.geometry = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
+  lateral.sign = {1, -1, 1, -1, 1, 1};
+  lateral.offset = {0.2, -kPi / 2, 0.0, 0.1, 0.0, -0.3};
+  compare_on(lateral, 42, 100000, "opw with b");
+}
+
+TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
+  auto now = std::make_unique<IkSolutions>(), before = std::make_unique<IkSolutions>();
+  for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+    const Robot& r = test::shipped(name);
+    std::mt19937_64 rng(43);
+    for (int n = 0; n < 50000; ++n) {
+      const Eigen::Isometry3d target = r.tcp_pose(test::random_joints(r, rng));
+      solve_ik(r, target, *now);
+      reference::solve_ik_before(r, target, *before);
+      ASSERT_EQ(now->count, before->count) << name;
+      ASSERT_EQ(now->truncated, before->truncated) << name;
+      for (int s = 0; s < now->count; ++s) {
+        const Joints& a = now->q[static_cast<std::size_t>(s)];
+        const Joints& b = before->q[static_cast<std::size_t>(s)];
+        ASSERT_EQ(a.size(), b.size()) << name;
+        for (std::size_t j = 0; j < a.size(); ++j) ASSERT_TRUE(same_bits(a[j], b[j])) << name << " solution " << s;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pipegrasp::kinematics
