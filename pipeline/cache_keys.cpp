@@ -86,6 +86,7 @@ std::string deformation_context_key(const evaluate::Problem& problem, int deform
   const fea::FeaSettings& fea = problem.fea_model().settings();
   h.add_label("fea_max_element_m").add_double(fea.max_element_m);
   h.add_label("gravity_world_m_s2").add_doubles(std::span<const double>(fea.gravity_world.data(), 3));
+  if (fea.shear) h.add_label("fea_shear").add_bool(true);  // only when on: older keys stay valid
   // Gravity in the pipe frame is R_p,iᵀ · g: the trajectory's rotations, not its positions.
   h.add_label("trajectory_orientations").add_uint(problem.trajectory().size());
   for (const auto& pose : problem.trajectory()) {

@@ -158,6 +158,7 @@ properties:
     default: {}
     properties:
       max_element_mm: {type: number, exclusiveMinimum: 0, maximum: 10000, default: 25}
+      shear: {description: "add the tubes' shear deformation (Timoshenko beams)", type: boolean, default: false}
   approach:
     type: object
     additionalProperties: false

@@ -34,7 +34,7 @@ Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const
                                               settings_.collision.max_joint_step_rad,
                                               collision::MarginMethod::inflated_shapes}),
       fea_(settings_.pipe, fea::FeaSettings{settings_.fea.max_element_m,
-                                            Eigen::Vector3d(0, 0, -kStandardGravity)}) {
+                                            Eigen::Vector3d(0, 0, -kStandardGravity), settings_.fea.shear}) {
   std::vector<Eigen::Matrix3d> orientations;
   for (const auto& pose : settings_.trajectory) orientations.push_back(pose.linear());
   deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));

@@ -48,9 +48,15 @@ void write_key(const ProblemSettings& settings, KeyWriter& key) {
     key.real(max_joint_step_rad);
   }
   {
-    const auto& [max_element_m] = fea;
+    const auto& [max_element_m, shear] = fea;
     key.label("fea_max_element_m");
     key.real(max_element_m);
+    // Written only when on, so that the keys (and input hashes) of orders without shear stay
+    // the ones they had before the setting existed.
+    if (shear) {
+      key.label("fea_shear");
+      key.boolean(shear);
+    }
   }
   key.label("weights");
   key.reals(weights.value);

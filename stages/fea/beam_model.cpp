@@ -38,7 +38,13 @@ void append_chain(BeamModel& out, int start, int end, const Eigen::Vector3d& p0,
 
 }  // namespace
 
-TubeProperties tube_properties(const frame::PipeFrame& frame, int section) {
+double shear_coefficient(double diameter_ratio, double poisson) {
+  const double m2 = diameter_ratio * diameter_ratio;
+  const double a = (1.0 + m2) * (1.0 + m2);
+  return 6.0 * (1.0 + poisson) * a / ((7.0 + 6.0 * poisson) * a + (20.0 + 12.0 * poisson) * m2);
+}
+
+TubeProperties tube_properties(const frame::PipeFrame& frame, int section, bool shear) {
   const frame::Section& s = frame.section(section);
   const frame::Material& m = frame.materials().at(static_cast<std::size_t>(s.material));
   TubeProperties p;
@@ -46,6 +52,12 @@ TubeProperties tube_properties(const frame::PipeFrame& frame, int section) {
   p.ei_nm2 = m.youngs_modulus_pa * s.second_moment_m4;
   p.gj_nm2 = m.shear_modulus_pa * 2.0 * s.second_moment_m4;
   p.mass_per_length_kg_m = s.mass_per_length_kg_m;
+  if (shear) {
+    // E and G > 0 give ν > −1, and so κ > 0.
+    const double poisson = m.youngs_modulus_pa / (2.0 * m.shear_modulus_pa) - 1.0;
+    p.shear_rigidity_n = shear_coefficient(s.inner_diameter_m / s.outer_diameter_m, poisson) *
+                         m.shear_modulus_pa * s.area_m2;
+  }
   return p;
 }
 
@@ -65,7 +77,7 @@ FeaModel::FeaModel(const frame::PipeFrame& frame, FeaSettings settings)
     d.from = fs.from;
     d.to = fs.to;
     d.length_m = fs.length_m;
-    d.props = tube_properties(frame, s);
+    d.props = tube_properties(frame, s, settings_.shear);
     d.elements = elements_for(fs.length_m);
     total_mass_kg_ += d.props.mass_per_length_kg_m * d.length_m;
     sections_.push_back(d);
@@ -153,10 +165,13 @@ Eigen::Matrix<double, 12, 12> element_stiffness(const Eigen::Vector3d& a, const 
   const Eigen::Matrix3d P = e * e.transpose();
   const Eigen::Matrix3d Q = Eigen::Matrix3d::Identity() - P;
   const Eigen::Matrix3d S = cross_matrix(e);
-  const double c = 6.0 * p.ei_nm2 / (L * L);
-  const Eigen::Matrix3d kuu = (p.ea_n / L) * P + (12.0 * p.ei_nm2 / (L * L * L)) * Q;
-  const Eigen::Matrix3d ktt1 = (p.gj_nm2 / L) * P + (4.0 * p.ei_nm2 / L) * Q;
-  const Eigen::Matrix3d ktt2 = (-p.gj_nm2 / L) * P + (2.0 * p.ei_nm2 / L) * Q;
+  // Φ, the shear flexibility over the bending flexibility, is +0 for a tube rigid in shear:
+  // then every factor below is the Euler–Bernoulli one to the bit (multiplied by 1, 4 + 0, …).
+  const double phi = 12.0 * p.ei_nm2 / (p.shear_rigidity_n * L * L);
+  const double c = 6.0 * p.ei_nm2 / (L * L * (1.0 + phi));
+  const Eigen::Matrix3d kuu = (p.ea_n / L) * P + (12.0 * p.ei_nm2 / (L * L * L * (1.0 + phi))) * Q;
+  const Eigen::Matrix3d ktt1 = (p.gj_nm2 / L) * P + ((4.0 + phi) * p.ei_nm2 / (L * (1.0 + phi))) * Q;
+  const Eigen::Matrix3d ktt2 = (-p.gj_nm2 / L) * P + ((2.0 - phi) * p.ei_nm2 / (L * (1.0 + phi))) * Q;
   const Eigen::Matrix3d cs = c * S;
   Eigen::Matrix<double, 12, 12> k;
   k.block<3, 3>(0, 0) = kuu;

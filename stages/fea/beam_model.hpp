@@ -3,8 +3,13 @@
 //
 // A grasp position (S, len) turns the PipeFrame into a BeamModel: a node is inserted at the
 // grasp point (splitting section S in two), every section (or part of S) is divided into equal
-// Euler–Bernoulli tube elements no longer than FeaSettings::max_element_m, and the grasp node
-// is the clamped node. Everything is SI and in the pipe frame: metres, newtons, pascals,
+// tube elements no longer than FeaSettings::max_element_m, and the grasp node is the clamped
+// node. The elements are Euler–Bernoulli beams, or with FeaSettings::shear Timoshenko beams:
+// the same element with the shear flexibility of the tube added (Przemieniecki's element,
+// Φ = 12EI / (κGA·L²)), whose nodal values are exact for uniform loads as well. The shear
+// coefficient κ is Cowper's (1966) for a hollow circle, κ = 6(1+ν)(1+m²)² / ((7+6ν)(1+m²)² +
+// (20+12ν)m²) with m = d/D and ν = E/(2G) − 1 from the material's own constants: for a thin
+// tube (m → 1) it tends to 2(1+ν)/(4+3ν), 0.537 for copper, near the thin-wall A_s = A/2. Everything is SI and in the pipe frame: metres, newtons, pascals,
 // kilograms, radians, m/s².
 //
 // The node numbering is deterministic, so that two grasp positions with the same topology key
@@ -24,6 +29,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/pose.hpp"
@@ -41,6 +47,8 @@ struct FeaSettings {
   double max_element_m = 0.025;
   /// Gravity in the world frame (m/s²); the pipe frame sees R_p,iᵀ · gravity_world.
   Eigen::Vector3d gravity_world{0.0, 0.0, -kStandardGravity};
+  /// Adds the tubes' shear deformation (Timoshenko beams); off, the beams are Euler–Bernoulli.
+  bool shear = false;
 };
 
 /// Section constants of a straight circular tube element.
@@ -49,10 +57,17 @@ struct TubeProperties {
   double ei_nm2 = 0;                ///< E·I, I = I_y = I_z = π(D⁴ − d⁴)/64
   double gj_nm2 = 0;                ///< G·J, J = 2I (circular tube)
   double mass_per_length_kg_m = 0;  ///< ρ·A
+  /// κ·G·A, the shear rigidity; infinite: rigid in shear (Euler–Bernoulli, the default).
+  double shear_rigidity_n = std::numeric_limits<double>::infinity();
 };
 
-/// Tube constants of a PipeFrame section (its outer/inner diameter and material).
-TubeProperties tube_properties(const frame::PipeFrame& frame, int section);
+/// Cowper's shear coefficient κ of a hollow circular section with inner/outer diameter ratio
+/// `diameter_ratio` (0: solid) and Poisson's ratio `poisson`.
+double shear_coefficient(double diameter_ratio, double poisson);
+
+/// Tube constants of a PipeFrame section (its outer/inner diameter and material); with
+/// `shear`, its shear rigidity κGA (otherwise infinite).
+TubeProperties tube_properties(const frame::PipeFrame& frame, int section, bool shear = false);
 
 struct BeamElement {
   int node_a = 0, node_b = 0;
@@ -125,7 +140,9 @@ Eigen::Matrix<double, 12, 12> element_stiffness(const Eigen::Vector3d& a, const 
                                                 const TubeProperties& props);
 
 /// Consistent nodal loads of the element's own weight under gravity `g` (m/s², pipe frame):
-/// F = wL/2 at each end, end moments ±(L²/12) ê × w with w = ρA·g. Same DOF order as above.
+/// F = wL/2 at each end, end moments ±(L²/12) ê × w with w = ρA·g (also the Timoshenko
+/// element's: a clamped–clamped beam's end moments under a uniform load do not depend on its
+/// shear rigidity). Same DOF order as above.
 Eigen::Matrix<double, 12, 1> element_gravity_load(const Eigen::Vector3d& a,
                                                   const Eigen::Vector3d& b,
                                                   const TubeProperties& props,

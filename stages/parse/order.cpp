@@ -116,7 +116,7 @@ Order read_order(const Document& doc, const std::filesystem::path& allowed_root)
               .optimiser = read_optimiser(root["optimiser"]),
               .collision = {root["collision"]["safety_distance_mm"].as_double() / 1000.0,
                             deg_to_rad(root["collision"]["max_joint_step_deg"].as_double())},
-              .fea = {root["fea"]["max_element_mm"].as_double() / 1000.0},
+              .fea = {root["fea"]["max_element_mm"].as_double() / 1000.0, root["fea"]["shear"].as_bool()},
               .approach = {root["approach"]["distance_mm"].as_double() / 1000.0,
                            root["approach"]["checked"].as_bool()},
               .export_formats = {},

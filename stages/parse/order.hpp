@@ -93,6 +93,7 @@ struct CollisionSettings {
 /// fea: the beam model of the pipe (fea/beam_model.hpp).
 struct FeaSettings {
   double max_element_m = 0.025;  ///< sections are cut into beam elements no longer than this (m, > 0)
+  bool shear = false;            ///< Timoshenko instead of Euler–Bernoulli beams (fea/beam_model.hpp)
 };
 
 /// approach: the straight approach before the grasp and retreat after the release

@@ -66,9 +66,9 @@ TEST(ContextKey, EveryProblemSettingChangesIt) {
     (void)pipe, (void)trajectory, (void)weights;
     const auto& [len_step_mm, phi_step_deg] = grid;
     const auto& [safety_distance_m, max_joint_step_rad] = collision;
-    const auto& [max_element_m] = fea;
+    const auto& [max_element_m, shear] = fea;
     const auto& [distance_m, checked] = approach;
-    (void)len_step_mm, (void)phi_step_deg, (void)safety_distance_m, (void)max_joint_step_rad, (void)max_element_m,
+    (void)len_step_mm, (void)phi_step_deg, (void)safety_distance_m, (void)max_joint_step_rad, (void)max_element_m, (void)shear,
         (void)distance_m, (void)checked;
   }
   changes("pipe", [](evaluate::ProblemSettings& s) {
@@ -92,9 +92,10 @@ TEST(ContextKey, EveryProblemSettingChangesIt) {
   changes("collision.safety_distance_m", [&](evaluate::ProblemSettings& s) { nudge(s.collision.safety_distance_m); });
   changes("collision.max_joint_step_rad", [&](evaluate::ProblemSettings& s) { nudge(s.collision.max_joint_step_rad); });
   changes("fea.max_element_m", [&](evaluate::ProblemSettings& s) { nudge(s.fea.max_element_m); });
+  changes("fea.shear", [](evaluate::ProblemSettings& s) { s.fea.shear = !s.fea.shear; });
   changes("approach.distance_m", [&](evaluate::ProblemSettings& s) { nudge(s.approach.distance_m); });
   changes("approach.checked", [](evaluate::ProblemSettings& s) { s.approach.checked = !s.approach.checked; });
-  EXPECT_EQ(fields, 9 + static_cast<int>(evaluate::kObjectiveCount));
+  EXPECT_EQ(fields, 10 + static_cast<int>(evaluate::kObjectiveCount));
   // The same settings give the same key.
   EXPECT_EQ(key, key_of([](evaluate::ProblemSettings&) {}));
 }
@@ -130,6 +131,7 @@ TEST(DeformationContextKey, DependsOnlyOnWhatTheFeaReads) {
   // What it does read.
   EXPECT_NE(key, key_of([](parse::Order& o) { o.grid.len_step_mm = 2; }));
   EXPECT_NE(key, key_of([](parse::Order& o) { o.fea.max_element_m = 0.02; }));
+  EXPECT_NE(key, key_of([](parse::Order& o) { o.fea.shear = true; }));
   EXPECT_NE(key, key_of([](parse::Order& o) {
     o.trajectory[3].linear() = Eigen::AngleAxisd(1e-9, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                                o.trajectory[3].linear();

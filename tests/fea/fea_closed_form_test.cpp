@@ -1,7 +1,10 @@
 // Closed-form answers: Euler–Bernoulli cantilevers and an L-frame under their own weight, with
-// standard gravity. Consistent loads make the nodal values exact, so the tolerance is 1e-9.
+// standard gravity, and Timoshenko cantilevers (fea.shear) under their own weight and a tip
+// load. Consistent loads make the nodal values exact, so the tolerance is 1e-9.
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
 
 #include "fea/deformation.hpp"
 #include "fea_test_util.hpp"
@@ -197,6 +200,70 @@ TEST(FeaClosedForm, GraspAtATJunctionFromEverySection) {
     } else {
       EXPECT_LE((u - first).cwiseAbs().maxCoeff(), 1e-12 * first.cwiseAbs().maxCoeff());
     }
+  }
+}
+
+// ----- shear (Timoshenko beams) -------------------------------------------------------------
+
+// κ GA of the 12/10 mm copper tube from Cowper's coefficient, ν = E/(2G) − 1.
+double tube_shear_rigidity(const Tube& t) {
+  return shear_coefficient(10.0 / 12.0, t.E / (2 * t.G) - 1) * t.G * t.A;
+}
+
+TEST(FeaClosedForm, CowperShearCoefficientOfSolidAndThinCircles) {
+  // Cowper (1966), Table 1: solid circle 6(1+ν)/(7+6ν); thin-walled tube 2(1+ν)/(4+3ν).
+  for (const double nu : {0.0, 0.3, 0.375, 0.5}) {
+    EXPECT_NEAR(shear_coefficient(0.0, nu), 6 * (1 + nu) / (7 + 6 * nu), 1e-15) << nu;
+    EXPECT_NEAR(shear_coefficient(1.0, nu), 2 * (1 + nu) / (4 + 3 * nu), 1e-15) << nu;
+  }
+  // The paper's 12/10 mm copper (ν = 0.375) lies between, near the thin wall's 0.537.
+  EXPECT_NEAR(shear_coefficient(10.0 / 12.0, 0.375), 0.5436, 1e-4);
+}
+
+TEST(FeaClosedForm, CantileverWithShearUnderItsOwnWeight) {
+  // Tip deflection wL⁴/8EI + wL²/2κGA; the section's rotation wL³/6EI is the bending one.
+  FeaSettings settings;
+  settings.shear = true;
+  const Tube t(12, 10, test::copper());
+  const double kga = tube_shear_rigidity(t), EI = t.E * t.I, w = t.w_per_g * kG;
+  for (const double length_mm : {400.0, 50.0}) {
+    const FeaModel model(test::make_pipe({{"A", {0, 0, 0}}, {"B", {length_mm, 0, 0}}}, {{"A", "B"}}), settings);
+    DeformationWorkspace ws;
+    const auto& r = ws.solve(model, 0, 0.0);
+    const double L = length_mm / 1000.0;
+    const double bending = w * L * L * L * L / (8 * EI), shear = w * L * L / (2 * kga);
+    EXPECT_GT(shear, 1e-3 * bending);  // far above the tolerance: the test sees the shear part
+    const auto u = r.displacement(1, {0, 0, -kG});
+    EXPECT_LT(rel_err(u(2), -(bending + shear)), kTol) << length_mm;
+    EXPECT_LT(rel_err(u(4), w * L * L * L / (6 * EI)), kTol) << length_mm;
+  }
+  // Off (the default), the same cantilever is Euler–Bernoulli's.
+  const FeaModel plain(cantilever());
+  EXPECT_EQ(plain.section(0).props.shear_rigidity_n, std::numeric_limits<double>::infinity());
+}
+
+TEST(FeaClosedForm, CantileverWithShearUnderATipLoad) {
+  // PL³/3EI + PL/κGA at the tip of a 100 mm cantilever of four elements, through the reference
+  // assembly (clamped node 0, load P on node 4); and PL³/3EI when rigid in shear.
+  const Tube t(12, 10, test::copper());
+  const double L = 0.1, P = 25.0, EI = t.E * t.I, kga = tube_shear_rigidity(t);
+  for (const double rigidity : {kga, std::numeric_limits<double>::infinity()}) {
+    BeamModel beam;
+    TubeProperties props;
+    props.ea_n = t.E * t.A;
+    props.ei_nm2 = EI;
+    props.gj_nm2 = t.G * t.J;
+    props.mass_per_length_kg_m = t.w_per_g;
+    props.shear_rigidity_n = rigidity;
+    for (int n = 0; n <= 4; ++n) beam.nodes.emplace_back(L * n / 4.0, 0.0, 0.0);
+    for (int e = 0; e < 4; ++e) beam.elements.push_back(BeamElement{e, e + 1, props, e});
+    const Eigen::MatrixXd k = Eigen::MatrixXd(assemble_full_stiffness(beam)).bottomRightCorner(24, 24);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(24);
+    f(18 + 2) = -P;  // node 4, z
+    const Eigen::VectorXd u = k.ldlt().solve(f);
+    const double expected = P * L * L * L / (3 * EI) + P * L / rigidity;
+    EXPECT_LT(rel_err(u(18 + 2), -expected), kTol) << rigidity;
+    EXPECT_LT(rel_err(u(18 + 4), P * L * L / (2 * EI)), kTol) << rigidity;  // tip rotation
   }
 }
 

@@ -27,6 +27,7 @@ TEST(Order, LoadsThePapersPipes) {
   EXPECT_NEAR(order.objective.ahp_consistency_ratio, 0.0079, 5e-5);
   EXPECT_EQ(order.collision.safety_distance_m, 0.010);
   EXPECT_EQ(order.fea.max_element_m, 0.025);
+  EXPECT_FALSE(order.fea.shear);
   EXPECT_EQ(order.optimiser.algorithm, "bees");
   EXPECT_EQ(order.optimiser.bees.nre, 10);
   EXPECT_EQ(order.export_formats, (std::vector<std::string>{"rapid", "csv", "report"}));
