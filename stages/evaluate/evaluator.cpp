@@ -76,6 +76,7 @@ struct EvaluationWorkspace::State {
   bool cut_examined = false;
   bool feasible = false;
   bool approach_failed = false;
+  std::size_t last_unreachable = 0;                // lower_bound: the waypoint that failed last
   LayeredPathWorkspace path_workspace;
   kinematics::Jacobian jacobian;
 
@@ -336,7 +337,8 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
 
 
 // Every waypoint's IK solutions as the IK graph's layers; returns 2 per waypoint without one.
-int solve_all_ik(State& s) {
+// With stop_at_unreachable it stops at the first (the layers are then incomplete).
+int solve_all_ik(State& s, bool stop_at_unreachable = false) {
   const std::size_t n = s.problem->waypoint_count();
   int cost = 0;
   s.vertices.clear();
@@ -347,6 +349,10 @@ int solve_all_ik(State& s) {
     if (s.ik.count == 0) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
+      if (stop_at_unreachable) {
+        s.last_unreachable = i;
+        return cost;
+      }
     }
   }
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
@@ -387,7 +393,11 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
   const std::size_t n = problem.waypoint_count();
   if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
   fill_poses(s, g, nullptr);
-  if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
+  // Most of a grid is out of reach, and neighbouring grasps mostly fail at the same waypoint:
+  // the one that failed last is tried first, and the first failure ends the bound.
+  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
+  if (s.ik.count == 0) return GraspScore::kInfinityCost;
+  if (solve_all_ik(s, true) > 0) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   const PathCosts costs{s, problem.weights()};
   const double path = shortest_layered_path(
