@@ -450,6 +450,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   const std::span<const int> layers(s.layer_begin.data(), n + 1);
   s.graph.reset(layers);
   auto vertex_check = [&](std::size_t i, int v) { return vertex_free(s, i, v, nullptr); };
+  if (cost > 0 && options.feasibility_only && !report) return infeasible(cost, report);
   if (cost > 0 || report) {
     for (std::size_t i = 0; i < n; ++i) {
       int free = 0;
@@ -503,6 +504,7 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
     result.score.total = path_cost + position_part;
     return result;
   }
+  if (path_cost == kInfinity && options.feasibility_only && !report) return infeasible(1, report);
   if (path_cost == kInfinity && !report) {
     // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
     // have a free solution), then, if every waypoint has one, every vertex for the cut count.

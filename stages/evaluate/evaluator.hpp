@@ -159,6 +159,10 @@ struct EvaluationOptions {
   /// bound as `total` with GraspScore::bounded set: the grasp cannot beat a feasible incumbent
   /// of this cost. kInfinityCost disables the shortcut.
   double cutoff = GraspScore::kInfinityCost;
+  /// Only whether the grasp is feasible matters (the exhaustive search): an infeasible grasp is
+  /// returned as soon as that is known, with a constraint cost of at least 1 that need not be
+  /// its Cost(C) (its violations are not counted), and last_detail() is then incomplete.
+  bool feasibility_only = false;
 };
 
 namespace detail {

@@ -44,7 +44,9 @@ void survey(const evaluate::Problem& problem, const ExhaustiveSettings& settings
   std::vector<std::uint8_t> feasible(size, 0);
   parallel_for(problem, settings.threads, size, [&](EvaluationWorkspace& ws, std::size_t i) {
     if (bounds[i] >= GraspScore::kInfinityCost) return;
-    feasible[i] = evaluate::evaluate(problem, ws, grid.at(i)).score.feasible() ? 1 : 0;
+    evaluate::EvaluationOptions options;
+    options.feasibility_only = true;
+    feasible[i] = evaluate::evaluate(problem, ws, grid.at(i), options).score.feasible() ? 1 : 0;
   });
   // Regions with θ merged: one node per (section, len, φ).
   std::vector<std::uint64_t> parent(size / 2);
@@ -115,6 +117,7 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
     block_results.assign(count, {});
     evaluate::EvaluationOptions options;
     options.cutoff = limit < GraspScore::kInfinityCost ? std::nextafter(limit, GraspScore::kInfinityCost) : limit;
+    options.feasibility_only = true;  // an infeasible grasp's Cost(C) is never used here
     parallel_for(problem, settings.threads, count, [&](EvaluationWorkspace& ws, std::size_t k) {
       const std::uint64_t index = order[start + k];
       if (bounds[index] > limit) return;  // left default: not evaluated

@@ -4,11 +4,14 @@
 //
 // Sound bounding keeps it affordable. Phase 1 computes, for every grasp, the lower bound of
 // evaluate::lower_bound (IK only, no collision checks); grasps with an unreachable waypoint are
-// infeasible and drop out. Phase 2 evaluates the rest in increasing order of their bound, in
+// infeasible and drop out (the bound stops at the first such waypoint, most of a grid's grasps
+// after one IK solve). Phase 2 evaluates the rest in increasing order of their bound, in
 // blocks; a grasp whose bound exceeds (1 + near_optimum) × the best total found so far cannot
 // be the optimum nor near it and is not evaluated, and phase 2 stops at the first block whose
 // smallest bound does. So every grasp within near_optimum of the optimum is evaluated in full
-// and listed.
+// and listed. Phase 2 (and the survey) only asks whether a grasp is feasible and its total: an
+// infeasible grasp's evaluation ends as soon as no collision-free path is left, without
+// counting its violations (EvaluationOptions::feasibility_only).
 //
 // Determinism: blocks are fixed slices of the bound order, every grasp of a block is evaluated
 // with the incumbent from the block's start, and results merge in grid order — so the result
