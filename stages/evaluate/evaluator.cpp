@@ -35,7 +35,7 @@ Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const
                                               settings_.collision.max_joint_step_rad,
                                               collision::MarginMethod::inflated_shapes}),
       fea_(settings_.pipe, fea::FeaSettings{settings_.fea.max_element_m,
-                                            Eigen::Vector3d(0, 0, -kStandardGravity)}) {
+                                            Eigen::Vector3d(0, 0, -kStandardGravity), settings_.fea.shear}) {
   std::vector<Eigen::Matrix3d> orientations;
   for (const auto& pose : settings_.trajectory) orientations.push_back(pose.linear());
   deformation_ = std::make_unique<fea::DeformationMemo>(fea_, std::move(orientations));
@@ -80,6 +80,7 @@ struct EvaluationWorkspace::State {
   bool cut_examined = false;
   bool feasible = false;
   bool approach_failed = false;
+  std::size_t last_unreachable = 0;                // lower_bound: the waypoint that failed last
   LayeredPathWorkspace path_workspace;
   WrappedPathWorkspace wrapped_workspace;
   kinematics::Jacobian jacobian;
@@ -342,7 +343,8 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
 
 
 // Every waypoint's IK solutions as the IK graph's layers; returns 2 per waypoint without one.
-int solve_all_ik(State& s) {
+// With stop_at_unreachable it stops at the first (the layers are then incomplete).
+int solve_all_ik(State& s, bool stop_at_unreachable = false) {
   const std::size_t n = s.problem->waypoint_count();
   int cost = 0;
   s.vertices.clear();
@@ -355,6 +357,10 @@ int solve_all_ik(State& s) {
     if (s.ik.count == 0) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
+      if (stop_at_unreachable) {
+        s.last_unreachable = i;
+        return cost;
+      }
     }
   }
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
@@ -426,6 +432,7 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
   // made the grasp infeasible (Cost(C) then needs just whether each other waypoint has a free
   // solution) or when a report wants every count.
   auto vertex_check = [&](std::size_t i, int v) { return vertex_free(s, i, v, nullptr); };
+  if (cost > 0 && options.feasibility_only && !report) return infeasible(cost, report);
   if (cost > 0 || report) {
     for (std::size_t i = 0; i < n; ++i) {
       int free = 0;
@@ -474,6 +481,7 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
     result.score.total = path_cost + position_part;
     return result;
   }
+  if (path_cost == kInfinity && options.feasibility_only && !report) return infeasible(1, report);
   if (path_cost == kInfinity && !report) {
     // No path is left: Cost(C) as for an eager check (a waypoint counts once it is known to
     // have a free solution), then, if every waypoint has one, every vertex for the cut count.
@@ -513,7 +521,11 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
   const std::size_t n = problem.waypoint_count();
   if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
   fill_poses(s, g, nullptr);
-  if (solve_all_ik(s) > 0) return GraspScore::kInfinityCost;
+  // Most of a grid is out of reach, and neighbouring grasps mostly fail at the same waypoint:
+  // the one that failed last is tried first, and the first failure ends the bound.
+  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
+  if (s.ik.count == 0) return GraspScore::kInfinityCost;
+  if (solve_all_ik(s, true) > 0) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   double path = 0;
   if (search == IkGraphSearch::wrapped) {
