@@ -169,4 +169,4 @@ properties:
     type: array
     maxItems: 16
     default: []
-    items: {enum: [urscript, krl, rapid, ros, csv, report]}
+    items: {enum: [urscript, krl, rapid, ros, ros1, csv, report]}

@@ -31,6 +31,16 @@ properties:
       the base link's pose relative to the cell's robot mount (the rail carriage plate); an
       overhead robot hangs with its base turned 180 degrees about x
     $ref: "common.schema.yaml#/$defs/pose"
+  home_deg:
+    description: >-
+      the home pose: the arm's six URDF joint values (degrees) where every job starts and ends.
+      The programs move home → pre-grasp first and retreat → home last, and both moves are
+      checked against the cell like the approach. Without it a program starts at the
+      pre-grasp pose, from wherever the robot stands, and ends where the retreat ends.
+    type: array
+    items: {type: number, minimum: -1080, maximum: 1080}
+    minItems: 6
+    maxItems: 6
   flange_to_tcp:
     description: "the TCP in the tip link frame: z the approach, y the direction the fingers close"
     $ref: "common.schema.yaml#/$defs/pose"
@@ -40,6 +50,22 @@ properties:
     required: [collision]
     properties:
       description: {type: string, maxLength: 4096}
+      mass_kg:
+        description: >-
+          the gripper's mass with its fingers and adapter plate, for the controllers' tool load
+          data (RAPID tooldata, KRL $LOAD, URScript set_payload); without it the programs declare
+          a massless gripper, which a controller that supervises its loads will not accept
+        type: number
+        minimum: 0
+        maximum: 1000
+        default: 0
+      cog_mm:
+        description: "the gripper's centre of gravity in the tip link (flange) frame"
+        type: array
+        items: {$ref: "#/$defs/length_mm"}
+        minItems: 3
+        maxItems: 3
+        default: [0, 0, 0]
       pipe_od_mm:
         description: >-
           the outer diameters the fingers can close on, from fully closed to the jaws' stroke; a
@@ -126,6 +152,13 @@ properties:
         type: integer
         minimum: 0
         maximum: 4096
+      gripper_signal:
+        description: >-
+          the name of that output in the controller's I/O configuration, which RAPID programs
+          address by name (a module whose signals do not exist is not linked); default
+          doGripper<gripper_output>. KRL and URScript address the output by its number.
+        type: string
+        pattern: "^[A-Za-z][A-Za-z0-9_]{0,31}$"
 $defs:
   length_mm:
     type: number

@@ -16,6 +16,10 @@ gripper:
   description: >-
     Two-finger parallel gripper (Schunk PGN-plus 100 class) on a 20 mm adapter plate, with
     fingers closed on a pipe of up to 20 mm OD.
+  # About 1.3 kg of gripper, 0.15 kg of adapter plate and 0.05 kg of fingers; its centre of
+  # gravity on the flange axis, a little above the middle of the body.
+  mass_kg: 1.5
+  cog_mm: [0, 0, 55]
   pipe_od_mm: {min: 6, max: 20}
   collision:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
@@ -32,3 +36,4 @@ controller:
   joint_signs: [1, 1, 1, 1, 1, 1]
   joint_offsets_deg: [0, 0, 0, 0, 0, 0]
   gripper_output: 1
+  gripper_signal: doGripper1

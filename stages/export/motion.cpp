@@ -45,6 +45,7 @@ std::int64_t ceil_ms(double seconds) {
 
 std::string_view to_string(MoveKind kind) noexcept {
   switch (kind) {
+    case MoveKind::home: return "home";
     case MoveKind::pre_grasp: return "pre_grasp";
     case MoveKind::approach: return "approach";
     case MoveKind::grasp: return "grasp";
@@ -106,13 +107,17 @@ Motion build_motion(const kinematics::Robot& robot, const MotionPlan& plan,
   auto add = [&](MoveKind kind, const Joints& q, GripperAction action = GripperAction::none) {
     motion.moves.push_back(Move{kind, q, action, 0.0, 0.0});
   };
+  if (plan.home) add(MoveKind::home, *plan.home);
   add(MoveKind::pre_grasp, plan.pre_grasp);
   for (const Joints& q : plan.approach) add(MoveKind::approach, q);
   add(MoveKind::grasp, plan.path.front(), GripperAction::close);
   for (std::size_t i = 1; i + 1 < plan.path.size(); ++i) add(MoveKind::carry, plan.path[i]);
   add(MoveKind::release, plan.path.back(), GripperAction::open);
   for (const Joints& q : plan.retreat) add(MoveKind::retreat, q);
+  if (plan.home) add(MoveKind::home, *plan.home);
 
+  if (plan.home && plan.home->size() != plan.pre_grasp.size())
+    throw ExportError("motion plan: the home pose has another number of joints than the job");
   for (std::size_t k = 0; k < motion.moves.size(); ++k) {
     if (!finite(motion.moves[k].q))
       throw ExportError("motion plan: " + describe(k, motion.moves[k]) +
@@ -127,37 +132,40 @@ void check_motion(const Motion& motion) {
   const auto& moves = motion.moves;
   if (moves.empty()) throw ExportError("motion: no moves");
 
-  // Position in the fixed sequence pre_grasp, approach*, grasp, carry*, release, retreat+.
-  // Each kind's rank must not decrease, and the once-only kinds must not repeat.
-  auto rank = [](MoveKind kind) {
+  // Position in the fixed sequence [home], pre_grasp, approach*, grasp, carry*, release,
+  // retreat+, [home]. Each kind's rank must not decrease, and the once-only kinds must not
+  // repeat; the closing home ranks last.
+  const bool homed = moves.front().kind == MoveKind::home;
+  auto rank = [&](std::size_t k, MoveKind kind) {
     switch (kind) {
-      case MoveKind::pre_grasp: return 0;
-      case MoveKind::approach: return 1;
-      case MoveKind::grasp: return 2;
-      case MoveKind::carry: return 3;
-      case MoveKind::release: return 4;
-      case MoveKind::retreat: return 5;
+      case MoveKind::home: return k == 0 ? 0 : 7;
+      case MoveKind::pre_grasp: return 1;
+      case MoveKind::approach: return 2;
+      case MoveKind::grasp: return 3;
+      case MoveKind::carry: return 4;
+      case MoveKind::release: return 5;
+      case MoveKind::retreat: return 6;
     }
     return -1;
   };
-  int counts[6] = {0, 0, 0, 0, 0, 0};
+  int counts[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   int previous_rank = -1;
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const Move& move = moves[k];
-    const int r = rank(move.kind);
+    const int r = rank(k, move.kind);
     if (r < 0) throw ExportError("motion: " + describe(k, move) + " has an unknown kind");
-    if (k == 0 && move.kind != MoveKind::pre_grasp)
-      throw ExportError("motion: the first move must be the pre_grasp, " + describe(k, move) +
+    if (k == 0 && move.kind != MoveKind::pre_grasp && move.kind != MoveKind::home)
+      throw ExportError("motion: the first move must be the home or the pre_grasp, " + describe(k, move) +
                         " is not");
     if (r < previous_rank)
       throw ExportError("motion: " + describe(k, move) + " comes after a " +
                         std::string(to_string(moves[k - 1].kind)) +
-                        " move; the order is pre_grasp, approach*, grasp, carry*, release, "
-                        "retreat+");
+                        " move; the order is home?, pre_grasp, approach*, grasp, carry*, release, "
+                        "retreat+, home?");
     previous_rank = r;
     ++counts[r];
     const bool once = move.kind == MoveKind::pre_grasp || move.kind == MoveKind::grasp ||
-                      move.kind == MoveKind::release;
+                      move.kind == MoveKind::release || move.kind == MoveKind::home;
     if (once && counts[r] > 1)
       throw ExportError("motion: " + describe(k, move) + " is the second of its kind");
 
@@ -178,14 +186,17 @@ void check_motion(const Motion& motion) {
                              ? " needs hold_s > 0 while the gripper acts"
                              : " holds although the gripper does not act"));
     if (k == 0 && move.time_from_start_s != 0.0)
-      throw ExportError("motion: the pre_grasp arrival must be at time 0");
+      throw ExportError("motion: the first move's arrival must be at time 0");
     if (k > 0 && !(move.time_from_start_s > moves[k - 1].time_from_start_s + moves[k - 1].hold_s))
       throw ExportError("motion: " + describe(k, move) +
                         " does not arrive after the previous move's arrival and hold");
   }
-  if (counts[2] != 1) throw ExportError("motion: there is no grasp move");
-  if (counts[4] != 1) throw ExportError("motion: there is no release move");
-  if (counts[5] < 1) throw ExportError("motion: there is no retreat move after the release");
+  if (counts[1] != 1) throw ExportError("motion: there is no pre_grasp move");
+  if (counts[3] != 1) throw ExportError("motion: there is no grasp move");
+  if (counts[5] != 1) throw ExportError("motion: there is no release move");
+  if (counts[6] < 1) throw ExportError("motion: there is no retreat move after the release");
+  if (homed != (counts[7] == 1))
+    throw ExportError("motion: a job that starts at home ends there, and only then");
 }
 
 }  // namespace pipegrasp::exporter

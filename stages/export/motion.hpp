@@ -4,12 +4,15 @@
 //
 // The optimiser only decides the post-grasp path; a cell needs the complete job. A Motion is
 //
-//   pre_grasp  ─► approach* ─► grasp [close] ─► carry* ─► release [open] ─► retreat+
+//   [home] ─► pre_grasp ─► approach* ─► grasp [close] ─► carry* ─► release [open] ─► retreat+ ─► [home]
 //
-// - pre_grasp: exactly one, the first move: the grasp pose retracted along the approach axis.
-//   The robot gets there from wherever it stands; the exporters' programs move there at the
-//   programmed speed, the ROS trajectory and the CSV start there at t = 0 (the caller must bring
-//   the robot to it first).
+// - home: the robot's home pose (robot file's home_deg), when it has one: the first and the last
+//   move, so that the job starts and ends where the cell expects the robot. The programs move
+//   there at the programmed speed; the ROS trajectory and the CSV start there at t = 0 (the
+//   caller must bring the robot to it first).
+// - pre_grasp: exactly one, the first move without a home: the grasp pose retracted along the
+//   approach axis. Without a home the robot gets there from wherever it stands, the ROS
+//   trajectory and the CSV start there at t = 0.
 // - approach: optional intermediate configurations on the straight line from the pre-grasp to
 //   the grasp pose, so that the joint-interpolated motion stays close to that line.
 // - grasp: exactly one; its configuration is the optimised path's first waypoint (the chosen IK
@@ -23,6 +26,7 @@
 // exporter changes a target, so the program reaches exactly the configurations that planning
 // checked. build_motion() assembles a Motion from those pieces and stamps the times.
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -41,8 +45,8 @@ class ExportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class MoveKind { pre_grasp, approach, grasp, carry, release, retreat };
-/// "pre_grasp", "approach", … as in the enum; used in comments of the programs and messages.
+enum class MoveKind { home, pre_grasp, approach, grasp, carry, release, retreat };
+/// "home", "pre_grasp", "approach", … as in the enum; used in comments of the programs and messages.
 std::string_view to_string(MoveKind kind) noexcept;
 
 /// What the gripper does once the robot has stopped at a move's target.
@@ -53,7 +57,7 @@ struct Move {
   kinematics::Joints q{};  ///< target configuration, URDF joint values (rad)
   /// close exactly on the grasp move, open exactly on the release move, none elsewhere.
   GripperAction gripper_after = GripperAction::none;
-  /// When the robot arrives at q, from the start of the job (the pre-grasp arrival is 0).
+  /// When the robot arrives at q, from the start of the job (the first move's arrival is 0).
   double time_from_start_s = 0.0;
   /// How long the robot stands still at q after arriving (gripper closing or opening) before
   /// the next move starts; > 0 where the gripper acts, 0 elsewhere.
@@ -91,6 +95,8 @@ struct Motion {
 
 /// The pieces of a job as planning produces them, all in URDF joint values (rad).
 struct MotionPlan {
+  /// The robot's home pose: the job's first and last move when set.
+  std::optional<kinematics::Joints> home;
   kinematics::Joints pre_grasp{};
   /// Intermediate configurations of the straight approach, pre-grasp → grasp (may be empty).
   std::vector<kinematics::Joints> approach;
@@ -119,7 +125,7 @@ double segment_duration_s(const kinematics::Robot& robot, const kinematics::Join
                           const kinematics::Joints& to, const MotionSettings& settings);
 
 /// Stamps time_from_start_s and hold_s of every move from motion.settings: the first move
-/// arrives at 0; each later move arrives segment_duration_s() after the previous move's
+/// (home or pre-grasp) arrives at 0; each later move arrives segment_duration_s() after the previous move's
 /// arrival plus its hold; hold_s is gripper_dwell_s where the gripper acts and 0 elsewhere.
 /// Deterministic: times are accumulated in whole milliseconds. Throws ExportError when the
 /// settings are out of range.

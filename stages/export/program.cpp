@@ -5,6 +5,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -20,7 +22,8 @@ using kinematics::ControllerConvention;
 using kinematics::kArmJoints;
 using Vendor = ControllerConvention::Vendor;
 
-constexpr std::size_t kMaxNameLength = 24;
+// "_" and six hexadecimal digits of the id's hash end every program name.
+constexpr std::size_t kHashSuffixLength = 7;
 
 // Keywords of URScript, KRL and RAPID that could clash with a program (module, DEF, def)
 // name, plus RAPID's entry routine: a module called main would hide PROC main.
@@ -42,17 +45,29 @@ bool is_keyword(std::string_view name) {
 bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 bool is_name_char(char c) { return is_letter(c) || (c >= '0' && c <= '9') || c == '_'; }
 
+// FNV-1a, 64 bits: a stable hash of the id's bytes that needs no library.
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
 }  // namespace
 
 std::span<const ExportFormat> export_formats() noexcept {
   using Unit = ExportFormat::AngleUnit;
   static const ExportFormat formats[] = {
-      {"urscript", Vendor::ur, Unit::radian, 0, 7, "a standard digital output of a UR controller", detail::write_urscript},
-      {"krl", Vendor::kuka, Unit::degree, 1, 4096, "a KRC4 output $OUT[n]", detail::write_krl},
-      {"rapid", Vendor::abb, Unit::degree, 0, std::numeric_limits<int>::max(), "an IRC5 signal doGripper<n>",
+      {"urscript", Vendor::ur, Unit::radian, 0, 7, "a standard digital output of a UR controller", 32,
+       detail::write_urscript},
+      {"krl", Vendor::kuka, Unit::degree, 1, 4096, "a KRC4 output $OUT[n]", 24, detail::write_krl},
+      {"rapid", Vendor::abb, Unit::degree, 0, std::numeric_limits<int>::max(), "an IRC5 digital output", 28,
        detail::write_rapid},
-      {"ros", std::nullopt, Unit::radian, 0, 0, "", detail::write_ros},
-      {"csv", std::nullopt, Unit::radian, 0, 0, "", detail::write_csv},
+      {"ros", std::nullopt, Unit::radian, 0, 0, "", 64, detail::write_ros},
+      {"ros1", std::nullopt, Unit::radian, 0, 0, "", 64, detail::write_ros1},
+      {"csv", std::nullopt, Unit::radian, 0, 0, "", 64, detail::write_csv},
   };
   return formats;
 }
@@ -98,27 +113,31 @@ void check_robot_runs(const kinematics::Robot& robot, const ExportFormat& format
   }
 }
 
-void check_program_name(std::string_view name) {
+void check_program_name(const ExportFormat& format, std::string_view name) {
   const std::string quoted = "program name \"" + std::string(name) + "\"";
   if (name.empty()) throw ExportError("the program name is empty");
-  if (name.size() > kMaxNameLength)
-    throw ExportError(quoted + " is longer than 24 characters (KRL's limit)");
+  if (name.size() > format.max_name_length)
+    throw ExportError(quoted + " is longer than " + std::to_string(format.max_name_length) + " characters (" +
+                      std::string(format.name) + "'s limit)");
   if (!is_letter(name.front())) throw ExportError(quoted + " must start with a letter");
   if (!std::all_of(name.begin(), name.end(), is_name_char))
     throw ExportError(quoted + " may contain only letters, digits and '_'");
   if (is_keyword(name)) throw ExportError(quoted + " is a keyword of URScript, KRL or RAPID");
 }
 
-std::string program_name_from(std::string_view text) {
-  std::string name;
-  for (char c : text) name += is_name_char(c) ? c : '_';
-  if (name.empty() || !is_letter(name.front()) || is_keyword(name)) name = "pg_" + name;
-  if (name.size() > kMaxNameLength) name.resize(kMaxNameLength);
-  return name;
+std::string program_name_for(const ExportFormat& format, std::string_view order_id) {
+  std::string prefix;
+  for (char c : order_id) prefix += is_name_char(c) ? c : '_';
+  if (prefix.empty() || !is_letter(prefix.front())) prefix = "pg_" + prefix;
+  prefix.resize(std::min(prefix.size(), format.max_name_length - kHashSuffixLength));
+  while (!prefix.empty() && prefix.back() == '_') prefix.pop_back();  // no "__" before the hash
+  std::array<char, 17> hex{};
+  std::snprintf(hex.data(), hex.size(), "%016llx", static_cast<unsigned long long>(fnv1a(order_id)));
+  return prefix + "_" + std::string(hex.data(), 6);
 }
 
 std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const Motion& motion,
-                                         std::string_view name, const std::string& program_name) {
+                                         std::string_view name, const ProgramInfo& info) {
   const ExportFormat* format = find_export_format(name);
   if (format == nullptr) {
     std::string list;
@@ -126,13 +145,16 @@ std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const M
     throw ExportError("unknown export format \"" + std::string(name) + "\"; supported: " + list);
   }
   const std::string label(name);
-  check_program_name(program_name);
+  const std::string program_name = program_name_for(*format, info.order_id);
+  check_program_name(*format, program_name);
   check_robot_runs(robot, *format);
+  if (!(std::isfinite(info.payload_mass_kg) && info.payload_mass_kg >= 0.0 && info.payload_cog_tcp_m.allFinite()))
+    throw ExportError(label + " export: the payload's mass or centre of gravity is not finite and non-negative");
   check_motion(motion);
   const bool vendor_format = format->vendor.has_value();
 
   const ControllerConvention& conv = robot.controller();
-  detail::Job job{robot, motion, program_name, {}};
+  detail::Job job{robot, motion, program_name, info, {}};
   job.controller.reserve(motion.moves.size());
   const bool in_degrees = format->unit == ExportFormat::AngleUnit::degree;
   const std::string unit = in_degrees ? " deg" : " rad";

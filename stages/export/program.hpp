@@ -1,5 +1,5 @@
 #pragma once
-// Robot programs from a Motion: URScript, KUKA KRL (KRC4), ABB RAPID, a ROS
+// Robot programs from a Motion: URScript, KUKA KRL (KRC4), ABB RAPID, a ROS 2 or ROS 1
 // trajectory_msgs/JointTrajectory as YAML, and CSV.
 //
 // Units and conventions. A Motion holds URDF joint values (rad). The three vendor formats write
@@ -29,16 +29,33 @@
 // Gripper. Output `controller.gripper_output` of the robot file; TRUE/1 closes the gripper,
 // FALSE/0 opens it. Every program opens the gripper before its first move, so that it starts
 // from a known state. URScript uses set_standard_digital_out(n, …) (n in 0 … 7); KRL $OUT[n]
-// (n in 1 … 4096); RAPID the digital output signal named "doGripper<n>" (e.g. doGripper1), which
-// the cell's I/O configuration must define.
+// (n in 1 … 4096); RAPID the digital output signal `controller.gripper_signal` (default
+// doGripper<n>), which the cell's I/O configuration must define.
 //
-// Files, per format (NAME = program_name):
+// Tool, load and frames. Each vendor program declares its tool (flange_to_tcp) and the load on
+// the flange, switching it when the gripper closes and opens: RAPID a tooldata with the
+// gripper's mass and centre of gravity (gripper.mass_kg, gripper.cog_mm) and GripLoad of the
+// pipe (centre of gravity in the tool frame) from the grasp to the release; KRL $TOOL and
+// $LOAD (the gripper, then gripper and pipe together, centre of gravity in the flange frame);
+// URScript set_tcp and set_payload the same way, and set_gravity for the mounting. Loads are
+// point masses (no inertia). RAPID's work object and KRL's $BASE are the cell's world frame in
+// the robot's base frame. Every file starts with a header comment: the format, the program
+// name, the robot, pipegrasp's version, the order id and the input hash.
+//
+// Names. A program is named after its order: program_name_for() makes a readable prefix of the
+// id plus a short hash of it, within each controller's name length. The entry routine is the
+// program itself (URScript def NAME, KRL DEF NAME), in RAPID PROC NAME_run: a module and a
+// routine may not share a name, and no routine is called main, so modules of several orders
+// load side by side; their data are LOCAL.
+//
+// Files, per format (NAME = program_name_for(format, order id)):
 //   urscript  NAME.script                  def NAME(): … end
 //   krl       NAME.src, NAME.dat           DEF NAME( ) … END, DEFDAT NAME … ENDDAT
-//   rapid     NAME.mod                     MODULE NAME … PROC main() … ENDPROC … ENDMODULE
-//   ros       NAME.joint_trajectory.yaml   header, joint_names (URDF), points
-//   csv       NAME.csv                     time_s,q1_rad,…,q6_rad,gripper
-// In the ROS trajectory and the CSV the hold at grasp and release appears as a second point
+//   rapid     NAME.mod                     MODULE NAME … PROC NAME_run() … ENDPROC … ENDMODULE
+//   ros       NAME.joint_trajectory.yaml   ROS 2: header {stamp {sec, nanosec}}, joint_names, points
+//   ros1      NAME.ros1.joint_trajectory.yaml  ROS 1: header {seq, stamp {secs, nsecs}}, …
+//   csv       NAME.csv                     '#' header lines, time_s,q1_rad,…,q6_rad,gripper
+// In the ROS trajectories and the CSV the hold at grasp and release appears as a second point
 // with the same positions hold_s later (the CSV's gripper column changes on it), so that a
 // trajectory follower stands still while the gripper acts.
 
@@ -71,10 +88,13 @@ struct ExportFormat {
   /// The controller's digital outputs that may close the gripper (vendor formats), inclusive.
   int first_output = 0, last_output = 0;
   std::string_view outputs;     ///< what those outputs are called, for messages
+  /// The longest program name the controller takes (RAPID 32 less the entry routine's "_run",
+  /// KRL 24); for the neutral formats, a file name of reasonable length.
+  std::size_t max_name_length = 24;
   std::vector<ExportedFile> (*write)(const detail::Job& job);
 };
 
-/// Every program format, in the order "urscript", "krl", "rapid", "ros", "csv".
+/// Every program format, in the order "urscript", "krl", "rapid", "ros", "ros1", "csv".
 std::span<const ExportFormat> export_formats() noexcept;
 /// The format named `name`, or null.
 const ExportFormat* find_export_format(std::string_view name) noexcept;
@@ -88,26 +108,40 @@ bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noex
 /// checks of the robot before it writes anything, for callers that check an order up front.
 void check_robot_runs(const kinematics::Robot& robot, const ExportFormat& format);
 
-/// The program for `motion` on `robot` in `format`. Throws ExportError, with a message naming
-/// the cause, when: the format is unknown (the message lists the supported ones); a vendor
-/// format is asked for a robot of another vendor ("krl export needs a KUKA robot;
-/// abb_irb2400_10 is ABB"); check_motion() refuses the motion; a vendor format's controller
-/// angle lies outside the controller's limits (the URDF limits mapped through the convention)
-/// — the message names the move, the joint and the value; the gripper output number does not
-/// exist on the controller; or program_name is not valid (see check_program_name).
-/// The result is a pure function of the arguments.
+/// What a program carries besides its motion: where it comes from and the load it lifts.
+struct ProgramInfo {
+  /// The order the program belongs to: it names the program (program_name_for) and its header.
+  std::string order_id;
+  std::string pipegrasp_version;  ///< e.g. "0.1.0"
+  std::string input_hash;         ///< the digest of the order's inputs (result.json input_hash)
+  /// The pipe held from grasp to release: its mass and centre of gravity in the TCP frame.
+  double payload_mass_kg = 0;
+  Eigen::Vector3d payload_cog_tcp_m = Eigen::Vector3d::Zero();
+};
+
+/// The program for `motion` on `robot` in `format`, named program_name_for(format,
+/// info.order_id). Throws ExportError, with a message naming the cause, when: the format is
+/// unknown (the message lists the supported ones); a vendor format is asked for a robot of
+/// another vendor ("krl export needs a KUKA robot; abb_irb2400_10 is ABB"); check_motion()
+/// refuses the motion; a vendor format's controller angle lies outside the controller's limits
+/// (the URDF limits mapped through the convention) — the message names the move, the joint and
+/// the value; the gripper output number does not exist on the controller; or the payload is not
+/// finite and non-negative. The result is a pure function of the arguments.
 std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const Motion& motion,
-                                         std::string_view format, const std::string& program_name);
+                                         std::string_view format, const ProgramInfo& info);
 
-/// A program name valid in every format: a letter, then letters, digits or '_', at most 24
-/// characters in all (KRL's limit), and no keyword of the languages (def, end, main, module, …),
-/// compared without regard to case because KRL and RAPID ignore case. Throws ExportError
+/// A program name valid in `format`: a letter, then letters, digits or '_', at most
+/// format.max_name_length characters, and no keyword of the languages (def, end, main, module,
+/// …), compared without regard to case because KRL and RAPID ignore case. Throws ExportError
 /// otherwise.
-void check_program_name(std::string_view program_name);
+void check_program_name(const ExportFormat& format, std::string_view program_name);
 
-/// A valid program name made from arbitrary text (e.g. an order id "fiab-2024/0117"): every
-/// character outside [A-Za-z0-9_] becomes '_', "pg_" is put in front when the text does not
-/// start with a letter or is a keyword, and the result is cut to 24 characters.
-std::string program_name_from(std::string_view text);
+/// The name of the order `order_id`'s program in `format`: a readable prefix made from the id
+/// (every character outside [A-Za-z0-9_] becomes '_', "pg_" is put in front when the id does
+/// not start with a letter), cut so that '_' and six hexadecimal digits of a hash of the whole
+/// id still fit the format's name length: "pipe1_fiab_1a2b3c". Orders whose ids differ only
+/// beyond the cut ("…-rev-a", "…-rev-b") get different names, so on a controller one never
+/// silently replaces the other.
+std::string program_name_for(const ExportFormat& format, std::string_view order_id);
 
 }  // namespace pipegrasp::exporter

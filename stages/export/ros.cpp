@@ -1,4 +1,5 @@
-// trajectory_msgs/JointTrajectory as YAML (the form rostopic pub -f and genpy read), and CSV.
+// trajectory_msgs/JointTrajectory as YAML, ROS 2 (the form `ros2 topic pub` and rclpy's message
+// fields take) and ROS 1 (rostopic pub -f, genpy), and CSV.
 
 #include <cmath>
 #include <cstdint>
@@ -36,16 +37,20 @@ std::vector<Sample> samples(const Job& job) {
   return out;
 }
 
-}  // namespace
-
-std::vector<ExportedFile> write_ros(const Job& job) {
+// ROS 2 (trajectory_msgs/msg/JointTrajectory: builtin_interfaces/Time {sec, nanosec}, no seq)
+// or ROS 1 (header.seq, time {secs, nsecs}).
+std::string joint_trajectory_yaml(const Job& job, bool ros1) {
+  const std::string sec = ros1 ? "secs" : "sec", nanosec = ros1 ? "nsecs" : "nanosec";
   std::string out;
-  out += "# trajectory_msgs/JointTrajectory: " + job.name + " for " + job.robot.name() +
-         ", written by pipegrasp.\n";
+  for (const std::string& line : header_lines(job, ros1 ? "ROS 1 trajectory_msgs/JointTrajectory"
+                                                       : "ROS 2 trajectory_msgs/msg/JointTrajectory"))
+    out += "# " + line + "\n";
   out += "# Positions are URDF joint values (rad). The robot must stand at the first point when\n";
   out += "# the trajectory starts. The gripper is not part of the message: it closes and opens\n";
   out += "# while the robot holds still between two points with equal positions.\n";
-  out += "header:\n  seq: 0\n  stamp: {secs: 0, nsecs: 0}\n  frame_id: \"\"\n";
+  out += "header:\n";
+  if (ros1) out += "  seq: 0\n";
+  out += "  stamp: {" + sec + ": 0, " + nanosec + ": 0}\n  frame_id: \"\"\n";
   out += "joint_names: [";
   for (std::size_t i = 0; i < job.robot.joints().size(); ++i)
     out += (i ? ", " : "") + std::string("\"") + job.robot.joints()[i].name + "\"";
@@ -56,14 +61,26 @@ std::vector<ExportedFile> write_ros(const Job& job) {
     out += "  - positions: [";
     for (std::size_t i = 0; i < sample.q->size(); ++i)
       out += (i ? ", " : "") + fixed((*sample.q)[i], 9);
-    out += "]\n    time_from_start: {secs: " + std::to_string(ns / 1'000'000'000) +
-           ", nsecs: " + std::to_string(ns % 1'000'000'000) + "}\n";
+    out += "]\n    time_from_start: {" + sec + ": " + std::to_string(ns / 1'000'000'000) + ", " + nanosec + ": " +
+           std::to_string(ns % 1'000'000'000) + "}\n";
   }
-  return {ExportedFile{job.name + ".joint_trajectory.yaml", std::move(out)}};
+  return out;
+}
+
+}  // namespace
+
+std::vector<ExportedFile> write_ros(const Job& job) {
+  return {ExportedFile{job.name + ".joint_trajectory.yaml", joint_trajectory_yaml(job, false)}};
+}
+
+std::vector<ExportedFile> write_ros1(const Job& job) {
+  return {ExportedFile{job.name + ".ros1.joint_trajectory.yaml", joint_trajectory_yaml(job, true)}};
 }
 
 std::vector<ExportedFile> write_csv(const Job& job) {
-  std::string out = "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper\n";
+  std::string out;
+  for (const std::string& line : header_lines(job, "CSV joint trajectory")) out += "# " + line + "\n";
+  out += "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper\n";
   for (const Sample& sample : samples(job)) {
     out += fixed(sample.time_s, 6);
     for (double q : *sample.q) out += "," + fixed(q, 9);

@@ -239,6 +239,16 @@ double PipeFrame::total_mass_kg() const {
   return mass;
 }
 
+Eigen::Vector3d PipeFrame::centre_of_mass_m() const {
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const Section& s : sections_) {
+    const Eigen::Vector3d middle =
+        0.5 * (nodes_[static_cast<std::size_t>(s.from)].position + nodes_[static_cast<std::size_t>(s.to)].position);
+    moment += s.mass_per_length_kg_m * s.length_m * middle;
+  }
+  return moment / total_mass_kg();
+}
+
 Eigen::Vector3d PipeFrame::point_on(int section, double len_m) const {
   const Section& s = sections_.at(static_cast<std::size_t>(section));
   return nodes_[static_cast<std::size_t>(s.from)].position + len_m * s.direction;

@@ -113,6 +113,8 @@ class PipeFrame {
   std::span<const SectionEnd> neighbours(int section, bool at_start) const;
 
   double total_mass_kg() const;
+  /// The centre of mass of the tubes in the pipe frame (m): each section's mass at its middle.
+  Eigen::Vector3d centre_of_mass_m() const;
   /// Point on the centreline of `section` at distance `len_m` from its start node.
   Eigen::Vector3d point_on(int section, double len_m) const;
 

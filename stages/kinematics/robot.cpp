@@ -288,6 +288,8 @@ ControllerConvention read_controller(const Field& c) {
   }
   read_signs_offsets(c, conv.sign, conv.offset);
   conv.gripper_output = static_cast<int>(c["gripper_output"].as_int());
+  conv.gripper_signal = c.has("gripper_signal") ? c["gripper_signal"].as_string()
+                                                : "doGripper" + std::to_string(conv.gripper_output);
   return conv;
 }
 
@@ -522,9 +524,22 @@ Robot Robot::load(const fs::path& file, const RobotLoadOptions& options) {
     if (!(r.max_od_m >= r.min_od_m)) range["max"].fail("expected max >= min");
     robot.gripper_range_ = r;
   }
+  robot.gripper_load_.mass_kg = root["gripper"]["mass_kg"].as_double();
+  robot.gripper_load_.cog_flange_m = read_point_mm(root["gripper"]["cog_mm"]);
   robot.model_ = read_model(root["ik"]);
   robot.controller_ = read_controller(root["controller"]);
   robot.rebuild_fast_path();
+  if (root.has("home_deg")) {
+    const Field home = root["home_deg"];
+    Joints q = robot.zero_configuration();
+    for (std::size_t i = 0; i < kArmJoints; ++i) q[i] = deg_to_rad(home[i].as_double());
+    for (std::size_t i = 0; i < kArmJoints; ++i) {
+      const JointLimit& lim = robot.joints_[i].limit;
+      if (!(q[i] >= lim.lower && q[i] <= lim.upper))
+        home[i].fail("joint '" + robot.joints_[i].name + "' of the home pose is outside its URDF limits");
+    }
+    robot.home_ = q;
+  }
 
   // The analytic model must be the URDF chain: sample configurations across the joint ranges.
   const Field ik_field = root["ik"];

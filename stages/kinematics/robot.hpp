@@ -75,6 +75,14 @@ class Robot {
     bool holds(double od_m) const noexcept { return od_m >= min_od_m && od_m <= max_od_m; }
   };
   const std::optional<PipeRange>& gripper_pipe_range() const noexcept { return gripper_range_; }
+  /// The home pose (robot file's home_deg), within the joint limits, when the file gives one.
+  const std::optional<Joints>& home() const noexcept { return home_; }
+  /// The gripper's mass and centre of gravity, for the controllers' tool load data.
+  struct GripperLoad {
+    double mass_kg = 0;
+    Eigen::Vector3d cog_flange_m = Eigen::Vector3d::Zero();  ///< in the tip link (flange) frame
+  };
+  const GripperLoad& gripper_load() const noexcept { return gripper_load_; }
 
   const Eigen::Isometry3d& world_T_mount() const noexcept { return world_T_mount_; }
   const Eigen::Isometry3d& mounting() const noexcept { return mounting_; }  ///< mount_T_base
@@ -133,6 +141,8 @@ class Robot {
   std::vector<Step> steps_;  ///< steps_[k] leads from links_[k] to links_[k + 1]
   std::vector<CollisionPrimitive> gripper_;
   std::optional<PipeRange> gripper_range_;
+  GripperLoad gripper_load_;
+  std::optional<Joints> home_;
   Eigen::Isometry3d world_T_mount_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d mounting_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_base_ = Eigen::Isometry3d::Identity();

@@ -133,6 +133,8 @@ struct ControllerConvention {
   std::array<double, kArmJoints> sign{1, 1, 1, 1, 1, 1};  ///< each +1 or −1
   std::array<double, kArmJoints> offset{};                ///< rad
   int gripper_output = 0;  ///< controller digital output that closes the gripper
+  /// The output's name in the controller's I/O configuration (RAPID addresses signals by name).
+  std::string gripper_signal;
 };
 
 }  // namespace pipegrasp::kinematics

@@ -32,6 +32,18 @@ TEST(ExportMotion, BuildsTheJobInOrder) {
   EXPECT_NO_THROW(check_motion(m));
 }
 
+TEST(ExportMotion, AHomedJobStartsAndEndsAtHome) {
+  const auto& r = robot("ur10e");
+  const Motion m = known_motion(r, {}, true);
+  ASSERT_EQ(m.moves.size(), known_motion(r).moves.size() + 2);
+  EXPECT_EQ(m.moves.front().kind, MoveKind::home);
+  EXPECT_EQ(m.moves[1].kind, MoveKind::pre_grasp);
+  EXPECT_EQ(m.moves.back().kind, MoveKind::home);
+  EXPECT_EQ(m.moves.front().q, m.moves.back().q);
+  EXPECT_EQ(m.moves.front().time_from_start_s, 0.0);
+  EXPECT_GT(m.moves[1].time_from_start_s, 0.0);
+}
+
 TEST(ExportMotion, TimesStartAtZeroIncreaseAndHoldForTheGripper) {
   for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"}) {
     const auto& r = robot(name);
@@ -133,7 +145,21 @@ TEST(ExportMotion, CheckMotionNamesTheBrokenMove) {
 
   m = good;
   m.moves.erase(m.moves.begin());
-  EXPECT_NE(message(m).find("first move must be the pre_grasp"), std::string::npos) << message(m);
+  EXPECT_NE(message(m).find("first move must be the home or the pre_grasp"), std::string::npos) << message(m);
+
+  // A job that starts at home ends there, and home is only ever first or last.
+  const Motion homed = known_motion(r, {}, true);
+  EXPECT_EQ(message(homed), "no error");
+  m = homed;
+  m.moves.pop_back();
+  EXPECT_EQ(message(m), "motion: a job that starts at home ends there, and only then");
+  m = homed;
+  m.moves.erase(m.moves.begin());
+  assign_times(r, m);
+  EXPECT_EQ(message(m), "motion: a job that starts at home ends there, and only then");
+  m = homed;
+  std::swap(m.moves[2], m.moves.back());  // home among the approach moves
+  EXPECT_NE(message(m).find("comes after a home move"), std::string::npos) << message(m);
 
   m = good;
   std::swap(m.moves[3], m.moves[7]);  // a retreat among the carry moves

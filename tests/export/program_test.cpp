@@ -29,14 +29,19 @@ using kinematics::ControllerConvention;
 using kinematics::Joints;
 using kinematics::Robot;
 
-const std::string kProgram = "pipegrasp_job";
+const ProgramInfo kInfo = test_info();
+
+// The name export_program gives kInfo's program in `format`.
+std::string program_name(const std::string& format) {
+  return program_name_for(*find_export_format(format), kInfo.order_id);
+}
 
 // The formats a robot can take: its vendor's and the two neutral ones.
 std::vector<std::string> formats_for(const Robot& r) {
   switch (r.controller().vendor) {
-    case ControllerConvention::Vendor::abb: return {"rapid", "ros", "csv"};
-    case ControllerConvention::Vendor::kuka: return {"krl", "ros", "csv"};
-    case ControllerConvention::Vendor::ur: return {"urscript", "ros", "csv"};
+    case ControllerConvention::Vendor::abb: return {"rapid", "ros", "ros1", "csv"};
+    case ControllerConvention::Vendor::kuka: return {"krl", "ros", "ros1", "csv"};
+    case ControllerConvention::Vendor::ur: return {"urscript", "ros", "ros1", "csv"};
   }
   return {};
 }
@@ -57,6 +62,7 @@ ReadProgram read_back(const std::string& format, const std::vector<ExportedFile>
   if (format == "urscript") return read_urscript(contents(files, ".script"));
   if (format == "krl") return read_krl(contents(files, ".src"), contents(files, ".dat"));
   if (format == "rapid") return read_rapid(contents(files, ".mod"));
+  if (format == "ros1") return read_ros(contents(files, ".ros1.joint_trajectory.yaml"), true);
   if (format == "ros") return read_ros(contents(files, ".joint_trajectory.yaml"));
   return read_csv(contents(files, ".csv"));
 }
@@ -65,6 +71,7 @@ bool vendor_format(const std::string& format) {
   return format == "urscript" || format == "krl" || format == "rapid";
 }
 bool in_degrees(const std::string& format) { return format == "krl" || format == "rapid"; }
+bool is_ros(const std::string& format) { return format == "ros" || format == "ros1"; }
 
 // Checks everything a read-back program says against the motion it came from.
 void check_read_back(const Robot& r, const Motion& motion, const std::string& format,
@@ -102,25 +109,50 @@ void check_read_back(const Robot& r, const Motion& motion, const std::string& fo
     if (vendor) {
       EXPECT_EQ(read.exact_stop, !blended);
     }
-    if (format != "ros") {
+    if (!is_ros(format)) {
       const int gripper = move.gripper_after == GripperAction::close  ? 1
                           : move.gripper_after == GripperAction::open ? 0
                                                                       : -1;
       EXPECT_EQ(read.gripper_after, gripper);
     }
     EXPECT_NEAR(read.hold_s, move.hold_s, 1e-9);
-    if (format == "ros" || format == "csv") {
+    if (!vendor) {
       EXPECT_NEAR(read.time_s, move.time_from_start_s, 1e-9);
     }
+    // The load changes exactly when the gripper closes (to gripper and pipe) and opens.
+    if (vendor) {
+      const double gripper = r.gripper_load().mass_kg;
+      const double load = move.gripper_after == GripperAction::close  ? gripper + kInfo.payload_mass_kg
+                          : move.gripper_after == GripperAction::open ? gripper
+                                                                      : -1.0;
+      EXPECT_NEAR(read.load_after_kg, load, 1e-9);
+    }
   }
-  if (format != "ros") {
+  if (!is_ros(format)) {
     EXPECT_EQ(program.initial_gripper, 0);  // starts open
   }
   if (vendor) {
-    EXPECT_EQ(program.gripper_output, conv.gripper_output);
-    EXPECT_EQ(program.name, kProgram);
+    if (format == "rapid") {
+      EXPECT_EQ(program.signal, conv.gripper_signal);
+      EXPECT_EQ(program.entry, program_name(format) + "_run");
+    } else {
+      EXPECT_EQ(program.gripper_output, conv.gripper_output);
+      EXPECT_EQ(program.entry, program_name(format));
+    }
+    EXPECT_EQ(program.name, program_name(format));
+    EXPECT_NEAR(program.initial_load_kg, r.gripper_load().mass_kg, 1e-9);
+    ASSERT_TRUE(program.tool.has_value());
+    EXPECT_LE((program.tool->matrix() - r.flange_T_tcp().matrix()).cwiseAbs().maxCoeff(), 1e-6);
+    if (format == "urscript") {
+      ASSERT_TRUE(program.gravity.has_value());
+      // 9.82 m/s² along the world's up direction, seen from the base.
+      EXPECT_LE((*program.gravity - r.world_T_base().linear().transpose() * Eigen::Vector3d(0, 0, 9.82)).norm(), 1e-6);
+    } else {
+      ASSERT_TRUE(program.base_T_world.has_value());
+      EXPECT_LE((program.base_T_world->matrix() - r.world_T_base().inverse().matrix()).cwiseAbs().maxCoeff(), 1e-6);
+    }
   }
-  if (format == "ros") {
+  if (is_ros(format)) {
     ASSERT_EQ(program.joint_names.size(), 6u);
     for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(program.joint_names[i], r.joints()[i].name);
   }
@@ -146,10 +178,10 @@ TEST(ExportGolden, MatchesTheGoldenFiles) {
                       std::string(std::getenv("PIPEGRASP_UPDATE_GOLDEN")) == "1";
   for (const std::string name : {"abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"}) {
     const Robot& r = robot(name);
-    const Motion motion = known_motion(r);
+    const Motion motion = known_motion(r, {}, true);
     const std::filesystem::path dir = source_path("tests/export/golden/" + name);
     for (const std::string& format : formats_for(r)) {
-      for (const ExportedFile& file : export_program(r, motion, format, kProgram)) {
+      for (const ExportedFile& file : export_program(r, motion, format, kInfo)) {
         const auto path = dir / file.name;
         if (update) {
           std::filesystem::create_directories(dir);
@@ -173,17 +205,19 @@ TEST(ExportGolden, GoldenFilesReadBack) {
   const auto golden = [](const std::string& robot_name, const std::string& file) {
     return read_file(source_path("tests/export/golden/" + robot_name + "/" + file));
   };
-  check_read_back(abb, known_motion(abb), "rapid",
-                  read_rapid(golden(abb.name(), "pipegrasp_job.mod")));
-  check_read_back(
-      kuka, known_motion(kuka), "krl",
-      read_krl(golden(kuka.name(), "pipegrasp_job.src"), golden(kuka.name(), "pipegrasp_job.dat")));
-  check_read_back(ur, known_motion(ur), "urscript",
-                  read_urscript(golden(ur.name(), "pipegrasp_job.script")));
+  auto file = [](const std::string& format, const std::string& extension) {
+    return program_name(format) + extension;
+  };
+  const auto homed = [](const Robot& r) { return known_motion(r, {}, true); };
+  check_read_back(abb, homed(abb), "rapid", read_rapid(golden(abb.name(), file("rapid", ".mod"))));
+  check_read_back(kuka, homed(kuka), "krl",
+                  read_krl(golden(kuka.name(), file("krl", ".src")), golden(kuka.name(), file("krl", ".dat"))));
+  check_read_back(ur, homed(ur), "urscript", read_urscript(golden(ur.name(), file("urscript", ".script"))));
   for (const Robot* r : {&abb, &kuka, &ur}) {
-    check_read_back(*r, known_motion(*r), "ros",
-                    read_ros(golden(r->name(), "pipegrasp_job.joint_trajectory.yaml")));
-    check_read_back(*r, known_motion(*r), "csv", read_csv(golden(r->name(), "pipegrasp_job.csv")));
+    check_read_back(*r, homed(*r), "ros", read_ros(golden(r->name(), file("ros", ".joint_trajectory.yaml"))));
+    check_read_back(*r, homed(*r), "ros1",
+                    read_ros(golden(r->name(), file("ros1", ".ros1.joint_trajectory.yaml")), true));
+    check_read_back(*r, homed(*r), "csv", read_csv(golden(r->name(), file("csv", ".csv"))));
   }
 }
 
@@ -192,9 +226,21 @@ TEST(ExportRoundTrip, EveryFormatReadsBackThroughTheFk) {
     const Robot& r = robot(name);
     const Motion motion = known_motion(r);
     for (const std::string& format : formats_for(r)) {
-      const auto files = export_program(r, motion, format, kProgram);
+      const auto files = export_program(r, motion, format, kInfo);
       ReadProgram program;
       ASSERT_NO_THROW(program = read_back(format, files)) << name << " " << format;
+      check_read_back(r, motion, format, program);
+    }
+  }
+}
+
+TEST(ExportRoundTrip, AHomedJobReadsBackThroughTheFk) {
+  for (const std::string& name : kRobots) {
+    const Robot& r = robot(name);
+    const Motion motion = known_motion(r, {}, true);
+    for (const std::string& format : formats_for(r)) {
+      ReadProgram program;
+      ASSERT_NO_THROW(program = read_back(format, export_program(r, motion, format, kInfo))) << name << " " << format;
       check_read_back(r, motion, format, program);
     }
   }
@@ -207,7 +253,7 @@ TEST(ExportRoundTrip, BlendedCarryKeepsExactStopsAtTheGripper) {
     const Robot& r = robot(name);
     const Motion motion = known_motion(r, settings);
     for (const std::string& format : formats_for(r)) {
-      const auto files = export_program(r, motion, format, kProgram);
+      const auto files = export_program(r, motion, format, kInfo);
       ReadProgram program;
       ASSERT_NO_THROW(program = read_back(format, files)) << name << " " << format;
       check_read_back(r, motion, format, program);
@@ -215,33 +261,89 @@ TEST(ExportRoundTrip, BlendedCarryKeepsExactStopsAtTheGripper) {
   }
   const Robot& abb = robot("abb_irb2400_10");
   const std::string mod =
-      export_program(abb, known_motion(abb, settings), "rapid", kProgram)[0].contents;
-  EXPECT_NE(mod.find("MoveAbsJ jt4,vmax,z10,tool0;"), std::string::npos) << mod;
+      export_program(abb, known_motion(abb, settings), "rapid", kInfo)[0].contents;
+  EXPECT_NE(mod.find("MoveAbsJ jt4,vmax,z10,tGripper\\WObj:=wobjCell;"), std::string::npos) << mod;
   const Robot& ur = robot("ur10e");
   const std::string script =
-      export_program(ur, known_motion(ur, settings), "urscript", kProgram)[0].contents;
+      export_program(ur, known_motion(ur, settings), "urscript", kInfo)[0].contents;
   EXPECT_NE(script.find("r=0.0120)"), std::string::npos) << script;
 }
 
 TEST(ExportRoundTrip, FileNames) {
+  const ProgramInfo info = test_info("cell-7");
   const Robot& kuka = robot("kuka_kr6_r700_sixx");
-  const auto files = export_program(kuka, known_motion(kuka), "krl", "cell_7");
+  const std::string krl = program_name_for(*find_export_format("krl"), "cell-7");
+  EXPECT_EQ(krl.rfind("cell_7_", 0), 0u) << krl;
+  EXPECT_EQ(krl.size(), 13u);
+  const auto files = export_program(kuka, known_motion(kuka), "krl", info);
   ASSERT_EQ(files.size(), 2u);
-  EXPECT_EQ(files[0].name, "cell_7.src");
-  EXPECT_EQ(files[1].name, "cell_7.dat");
-  EXPECT_EQ(export_program(kuka, known_motion(kuka), "ros", "cell_7")[0].name,
-            "cell_7.joint_trajectory.yaml");
-  EXPECT_EQ(export_program(kuka, known_motion(kuka), "csv", "cell_7")[0].name, "cell_7.csv");
+  EXPECT_EQ(files[0].name, krl + ".src");
+  EXPECT_EQ(files[1].name, krl + ".dat");
+  // Short ids are not cut, so every format names the program alike.
+  EXPECT_EQ(export_program(kuka, known_motion(kuka), "ros", info)[0].name, krl + ".joint_trajectory.yaml");
+  EXPECT_EQ(export_program(kuka, known_motion(kuka), "ros1", info)[0].name, krl + ".ros1.joint_trajectory.yaml");
+  EXPECT_EQ(export_program(kuka, known_motion(kuka), "csv", info)[0].name, krl + ".csv");
   const Robot& ur = robot("ur10e");
-  EXPECT_EQ(export_program(ur, known_motion(ur), "urscript", "cell_7")[0].name, "cell_7.script");
+  EXPECT_EQ(export_program(ur, known_motion(ur), "urscript", info)[0].name, krl + ".script");
   const Robot& abb = robot("abb_irb2400_10");
-  EXPECT_EQ(export_program(abb, known_motion(abb), "rapid", "cell_7")[0].name, "cell_7.mod");
+  EXPECT_EQ(export_program(abb, known_motion(abb), "rapid", info)[0].name, krl + ".mod");
+}
+
+TEST(ExportRoundTrip, HeaderNamesVersionOrderAndInputHash) {
+  for (const std::string name : {"abb_irb2400_10", "kuka_kr6_r700_sixx", "ur10e"}) {
+    const Robot& r = robot(name);
+    for (const std::string& format : formats_for(r)) {
+      for (const ExportedFile& file : export_program(r, known_motion(r), format, kInfo)) {
+        // Within the first three lines (the first is MODULE NAME in RAPID, DEFDAT/DEF in KRL).
+        std::istringstream in(file.contents);
+        std::string head, line;
+        for (int k = 0; k < 3 && std::getline(in, line); ++k) head += line + "\n";
+        EXPECT_NE(head.find("written by pipegrasp 9.8.7"), std::string::npos) << file.name << "\n" << head;
+        EXPECT_NE(head.find("order pipegrasp-job, input hash 0123456789abcdef0123456789abcdef"), std::string::npos)
+            << file.name << "\n" << head;
+      }
+    }
+  }
+}
+
+TEST(ExportRoundTrip, PayloadCentreOfGravityPerVendorConvention) {
+  // RAPID: the pipe alone, centre of gravity in the tool frame (mm). KRL and URScript: gripper
+  // and pipe together, in the flange frame: (1.5 kg · (0, 0, 55) + 0.75 kg · (10, −20, 30 + 165)) / 2.25 kg.
+  const Robot& abb = robot("abb_irb2400_10");
+  const std::string mod = export_program(abb, known_motion(abb), "rapid", kInfo)[0].contents;
+  EXPECT_NE(mod.find("LOCAL PERS loaddata loadPipe:=[0.750,[10.000,-20.000,30.000],[1,0,0,0],0,0,0];"),
+            std::string::npos) << mod;
+  EXPECT_NE(mod.find("LOCAL PERS tooldata tGripper:=[TRUE,[[0.000,0.000,165.000],[1.000000000,0.000000000,"
+                     "0.000000000,0.000000000]],[1.500,[0.000,0.000,55.000],[1,0,0,0],0,0,0]];"),
+            std::string::npos) << mod;
+  const Robot& kuka = robot("kuka_kr6_r700_sixx");
+  const std::string src = export_program(kuka, known_motion(kuka), "krl", kInfo)[0].contents;
+  EXPECT_NE(src.find("$LOAD={M 2.250,CM {X 3.333,Y -6.667,Z 101.667,A 0.0,B 0.0,C 0.0},J {X 0.0,Y 0.0,Z 0.0}}"),
+            std::string::npos) << src;
+  const Robot& ur = robot("ur10e");
+  const std::string script = export_program(ur, known_motion(ur), "urscript", kInfo)[0].contents;
+  EXPECT_NE(script.find("set_payload(2.250, [0.003333, -0.006667, 0.101667])"), std::string::npos) << script;
+  EXPECT_NE(script.find("set_gravity([0.000000, 0.000000, -9.820000])"), std::string::npos) << script;  // inverted
+}
+
+TEST(ExportRefusal, RapidNeedsTheGrippersMass) {
+  kinematics::RobotLoadOptions options;
+  options.allowed_root = PIPEGRASP_SOURCE_DIR;
+  // abb_massless.yaml gives no gripper.mass_kg: the schema's default, 0 kg.
+  const Robot abb = Robot::load(source_path("tests/export/data/abb_massless.yaml"), options);
+  EXPECT_EQ(abb.gripper_load().mass_kg, 0.0);
+  try {
+    export_program(abb, known_motion(abb), "rapid", kInfo);
+    FAIL() << "exported a tool without mass";
+  } catch (const ExportError& e) {
+    EXPECT_NE(std::string(e.what()).find("gives no gripper.mass_kg"), std::string::npos) << e.what();
+  }
 }
 
 std::string export_error(const Robot& r, const Motion& m, const std::string& format,
-                         const std::string& name = kProgram) {
+                         const ProgramInfo& info = kInfo) {
   try {
-    export_program(r, m, format, name);
+    export_program(r, m, format, info);
   } catch (const ExportError& e) {
     return e.what();
   }
@@ -266,18 +368,18 @@ TEST(ExportRefusal, WrongVendor) {
             "urscript export needs a UR robot; kuka_kr6_r700_sixx is KUKA");
   // The neutral formats take any robot.
   for (const Robot* r : {&abb, &kuka, &ur}) {
-    EXPECT_NO_THROW(export_program(*r, known_motion(*r), "ros", kProgram));
-    EXPECT_NO_THROW(export_program(*r, known_motion(*r), "csv", kProgram));
+    EXPECT_NO_THROW(export_program(*r, known_motion(*r), "ros", kInfo));
+    EXPECT_NO_THROW(export_program(*r, known_motion(*r), "csv", kInfo));
   }
 }
 
 TEST(ExportRefusal, UnknownFormat) {
   const Robot& ur = robot("ur10e");
   EXPECT_EQ(export_error(ur, known_motion(ur), "gcode"),
-            "unknown export format \"gcode\"; supported: urscript, krl, rapid, ros, csv");
+            "unknown export format \"gcode\"; supported: urscript, krl, rapid, ros, ros1, csv");
   EXPECT_TRUE(is_export_format("krl"));
   EXPECT_FALSE(is_export_format("KRL"));
-  EXPECT_EQ(export_formats().size(), 5u);
+  EXPECT_EQ(export_formats().size(), 6u);
 }
 
 TEST(ExportFormats, TheOrderSchemaOffersExactlyTheTableAndTheReport) {
@@ -291,9 +393,9 @@ TEST(ExportFormats, TheOrderSchemaOffersExactlyTheTableAndTheReport) {
 }
 
 TEST(ExportFormats, VendorFormatsRunOnTheirVendorsRobotsOnly) {
-  const std::map<std::string, std::string> runs = {{"abb_irb2400_10", "rapid ros csv"},
-                                                   {"kuka_kr6_r700_sixx", "krl ros csv"},
-                                                   {"ur10e", "urscript ros csv"}};
+  const std::map<std::string, std::string> runs = {{"abb_irb2400_10", "rapid ros ros1 csv"},
+                                                   {"kuka_kr6_r700_sixx", "krl ros ros1 csv"},
+                                                   {"ur10e", "urscript ros ros1 csv"}};
   for (const auto& [name, formats] : runs) {
     std::string found;
     for (const ExportFormat& format : export_formats()) {
@@ -320,7 +422,7 @@ TEST(ExportRefusal, OutsideTheControllerLimits) {
     // Exactly at a limit is fine.
     m.moves[4].q[2] = r.joints()[2].limit.upper;
     for (const std::string& format : formats_for(r)) {
-      EXPECT_NO_THROW(read_back(format, export_program(r, m, format, kProgram))) << name << format;
+      EXPECT_NO_THROW(read_back(format, export_program(r, m, format, kInfo))) << name << format;
     }
   }
 }
@@ -334,22 +436,33 @@ TEST(ExportRefusal, BadMotionIsRefusedBeforeWriting) {
 }
 
 TEST(ExportRefusal, ProgramNames) {
-  const Robot& ur = robot("ur10e");
-  const Motion m = known_motion(ur);
+  const ExportFormat& krl = *find_export_format("krl");
+  const ExportFormat& rapid = *find_export_format("rapid");
   for (const std::string bad : {"", "1job", "job-7", "job 7", "main", "END", "Module",
                                 "a_name_of_twenty_five_ch"
                                 "x"}) {
-    EXPECT_NE(export_error(ur, m, "urscript", bad).find("program name"), std::string::npos) << bad;
-    EXPECT_THROW(check_program_name(bad), ExportError) << bad;
+    EXPECT_THROW(check_program_name(krl, bad), ExportError) << bad;
   }
-  EXPECT_NO_THROW(check_program_name("a_name_of_twenty_four_ch"));
-  EXPECT_EQ(program_name_from("fiab-2024/0117"), "fiab_2024_0117");
-  EXPECT_EQ(program_name_from("0117"), "pg_0117");
-  EXPECT_EQ(program_name_from("main"), "pg_main");
-  EXPECT_EQ(program_name_from(""), "pg_");
-  EXPECT_EQ(program_name_from("an_order_id_that_is_much_too_long").size(), 24u);
-  for (const std::string text : {"fiab-2024/0117", "0117", "main", "", "ünïcode order"})
-    EXPECT_NO_THROW(check_program_name(program_name_from(text))) << text;
+  EXPECT_NO_THROW(check_program_name(krl, "a_name_of_twenty_four_ch"));
+  EXPECT_NO_THROW(check_program_name(rapid, "a_name_of_twenty_eight_chars"));
+  EXPECT_EQ(program_name_for(krl, "fiab-2024/0117").rfind("fiab_2024_0117_", 0), 0u);
+  EXPECT_EQ(program_name_for(krl, "0117").rfind("pg_0117_", 0), 0u);
+  EXPECT_EQ(program_name_for(krl, "main").rfind("main_", 0), 0u);
+  EXPECT_EQ(program_name_for(krl, "").rfind("pg_", 0), 0u);
+  // Orders that differ only beyond the cut get different names, within each limit.
+  const std::string a = "nightly-pipe-assembly-order-000123-rev-a", b = "nightly-pipe-assembly-order-000123-rev-b";
+  for (const ExportFormat& format : export_formats()) {
+    const std::string na = program_name_for(format, a), nb = program_name_for(format, b);
+    EXPECT_NE(na, nb) << format.name;
+    EXPECT_EQ(na.size(), std::min<std::size_t>(format.max_name_length, a.size() + 7)) << format.name;
+    EXPECT_EQ(na.rfind("nightly_pipe_", 0), 0u) << na;
+    EXPECT_NO_THROW(check_program_name(format, na)) << format.name;
+    EXPECT_EQ(program_name_for(format, a), na);  // deterministic
+  }
+  EXPECT_EQ(program_name_for(krl, a).size(), 24u);
+  EXPECT_EQ(program_name_for(rapid, a).size() + std::string("_run").size(), 32u);
+  for (const std::string text : {"fiab-2024/0117", "0117", "main", "", "ünïcode order", "end"})
+    EXPECT_NO_THROW(check_program_name(krl, program_name_for(krl, text))) << text;
 }
 
 TEST(ExportRefusal, GripperOutputTheControllerLacks) {
@@ -359,7 +472,7 @@ TEST(ExportRefusal, GripperOutputTheControllerLacks) {
   EXPECT_EQ(export_error(ur, known_motion(ur), "urscript"),
             "urscript export: gripper_output 9 of ur10e_output_9 is not a standard digital output "
             "of a UR controller (0 to 7)");
-  EXPECT_NO_THROW(export_program(ur, known_motion(ur), "ros", kProgram));
+  EXPECT_NO_THROW(export_program(ur, known_motion(ur), "ros", kInfo));
 }
 
 TEST(ExportDeterminism, SameInputSameBytes) {
@@ -370,8 +483,8 @@ TEST(ExportDeterminism, SameInputSameBytes) {
     options.allowed_root = PIPEGRASP_SOURCE_DIR;
     const Robot again = Robot::load(r.file(), options);
     for (const std::string& format : formats_for(r)) {
-      const auto first = export_program(r, known_motion(r), format, kProgram);
-      const auto second = export_program(again, known_motion(again), format, kProgram);
+      const auto first = export_program(r, known_motion(r), format, kInfo);
+      const auto second = export_program(again, known_motion(again), format, kInfo);
       ASSERT_EQ(first.size(), second.size());
       for (std::size_t f = 0; f < first.size(); ++f) {
         EXPECT_EQ(first[f].name, second[f].name);
@@ -386,7 +499,7 @@ TEST(ExportDeterminism, NoNegativeZero) {
   const Robot& ur = robot("ur10e");
   Motion m = known_motion(ur);
   m.moves.back().q[3] = -1e-13;  // rounds to zero: must not print as -0.000000000
-  const std::string csv = export_program(ur, m, "csv", kProgram)[0].contents;
+  const std::string csv = export_program(ur, m, "csv", kInfo)[0].contents;
   EXPECT_EQ(csv.find("-0.000000000"), std::string::npos);
   EXPECT_NE(csv.find(",0.000000000,"), std::string::npos);
 }

@@ -67,6 +67,44 @@ void gripper_event(ReadProgram& program, int output, int state, const Where& whe
   last.gripper_after = state;
 }
 
+// A load change: before the first move it is the initial load; after that only right after a
+// gripper event and its wait, when the robot stands still holding (or having let go of) the pipe.
+void load_change(ReadProgram& program, double mass_kg, const Where& where) {
+  if (!(mass_kg >= 0.0)) where.fail("a negative load");
+  if (program.moves.empty()) {
+    if (program.initial_load_kg >= 0.0) where.fail("second load before the first move");
+    program.initial_load_kg = mass_kg;
+    return;
+  }
+  ReadMove& last = program.moves.back();
+  if (last.gripper_after < 0 || !(last.hold_s > 0.0)) where.fail("a load change not after a gripper event and wait");
+  if (last.load_after_kg >= 0.0) where.fail("second load change after one move");
+  last.load_after_kg = mass_kg;
+}
+
+void before_moves(const ReadProgram& program, const Where& where, const std::string& what) {
+  if (!program.moves.empty()) where.fail(what + " after the first move");
+}
+
+// A pose from mm and ZYX Euler angles in degrees (KUKA) or a quaternion wxyz (RAPID).
+Eigen::Isometry3d pose_mm(double x, double y, double z, const Eigen::Matrix3d& rotation) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(x, y, z) / 1000.0;
+  pose.linear() = rotation;
+  return pose;
+}
+Eigen::Matrix3d zyx_deg(double a, double b, double c) {
+  const double k = M_PI / 180.0;
+  return (Eigen::AngleAxisd(a * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b * k, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(c * k, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+Eigen::Matrix3d unit_quaternion(double w, double x, double y, double z, const Where& where) {
+  const Eigen::Quaterniond q(w, x, y, z);
+  if (std::abs(q.norm() - 1.0) > 1e-6) where.fail("a quaternion that is not of unit norm");
+  return q.normalized().toRotationMatrix();
+}
+
 void hold(ReadProgram& program, double seconds, const Where& where) {
   if (program.moves.empty() || program.moves.back().gripper_after < 0)
     where.fail("a wait that does not follow a gripper command");
@@ -85,6 +123,9 @@ ReadProgram read_urscript(const std::string& text) {
                                 "\\], a=" + kNum + ", v=" + kNum + ", r=" + kNum + "\\)$");
   static const std::regex output(R"(^\s+set_standard_digital_out\(([0-7]), (True|False)\)$)");
   static const std::regex sleep("^\\s+sleep\\(" + kNum + "\\)$");
+  static const std::regex gravity("^\\s+set_gravity\\(\\[" + repeat_joined(kNum, 3, ", ") + "\\]\\)$");
+  static const std::regex tcp("^\\s+set_tcp\\(p\\[" + repeat_joined(kNum, 6, ", ") + "\\]\\)$");
+  static const std::regex payload("^\\s+set_payload\\(" + kNum + ", \\[" + repeat_joined(kNum, 3, ", ") + "\\]\\)$");
 
   ReadProgram program;
   Where where{"urscript", 0};
@@ -98,6 +139,7 @@ ReadProgram read_urscript(const std::string& text) {
       if (depth != 0) where.fail("nested def");
       if (++defs > 1) where.fail("a second program");
       program.name = m[1];
+      program.entry = m[1];
       depth = 1;
     } else if (std::regex_match(line, end)) {
       if (depth != 1) where.fail("end without def");
@@ -117,6 +159,18 @@ ReadProgram read_urscript(const std::string& text) {
       gripper_event(program, std::stoi(m[1]), m[2] == "True" ? 1 : 0, where);
     } else if (std::regex_match(line, m, sleep)) {
       hold(program, number(m[1]), where);
+    } else if (std::regex_match(line, m, gravity)) {
+      before_moves(program, where, "set_gravity");
+      program.gravity = Eigen::Vector3d(number(m[1]), number(m[2]), number(m[3]));
+    } else if (std::regex_match(line, m, tcp)) {
+      before_moves(program, where, "set_tcp");
+      const Eigen::Vector3d rv(number(m[4]), number(m[5]), number(m[6]));
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = Eigen::Vector3d(number(m[1]), number(m[2]), number(m[3]));
+      if (rv.norm() > 0) pose.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+      program.tool = pose;
+    } else if (std::regex_match(line, m, payload)) {
+      load_change(program, number(m[1]), where);
     } else {
       where.fail("not a URScript statement the exporter writes: " + line);
     }
@@ -143,6 +197,16 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
   static const std::regex ptp("^PTP " + kName + "( C_PTP)?$");
   static const std::regex out(R"(^\$OUT\[([0-9]+)\]=(TRUE|FALSE)$)");
   static const std::regex wait("^WAIT SEC " + kNum + "$");
+  static const std::string frame = "\\{X " + kNum + ",Y " + kNum + ",Z " + kNum + ",A " + kNum + ",B " + kNum +
+                                   ",C " + kNum + "\\}";
+  static const std::regex tool("^\\$TOOL=" + frame + "$");
+  static const std::regex base("^\\$BASE=" + frame + "$");
+  static const std::regex load("^\\$LOAD=\\{M " + kNum + ",CM " + frame + ",J \\{X " + kNum + ",Y " + kNum + ",Z " +
+                               kNum + "\\}\\}$");
+  auto frame_of = [](const std::smatch& m, int first) {
+    auto n = [&](int k) { return number(m[first + k]); };
+    return pose_mm(n(0), n(1), n(2), zyx_deg(n(3), n(4), n(5)));
+  };
 
   // The data list first: the points the program may use.
   std::map<std::string, std::array<double, 6>> points;
@@ -190,6 +254,7 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
     if (std::regex_match(line, m, def)) {
       if (state != 0) where.fail("second DEF");
       program.name = m[1];
+      program.entry = m[1];
       state = 1;
       continue;
     }
@@ -237,6 +302,18 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
       } else {
         hold(program, seconds, where);
       }
+    } else if (std::regex_match(line, m, tool)) {
+      before_moves(program, where, "$TOOL");
+      program.tool = frame_of(m, 1);
+    } else if (std::regex_match(line, m, base)) {
+      before_moves(program, where, "$BASE");
+      program.base_T_world = frame_of(m, 1);
+    } else if (std::regex_match(line, m, load)) {
+      if (!program.moves.empty() && !advance_stop) where.fail("$LOAD in the advance run");
+      for (int k = 5; k <= 7; ++k) {
+        if (number(m[k]) != 0.0) where.fail("the load's CM frame is turned");
+      }
+      load_change(program, number(m[1]), where);
     } else {
       where.fail("not a KRL statement the exporter writes: " + line);
     }
@@ -255,11 +332,19 @@ ReadProgram read_rapid(const std::string& text) {
   static const std::regex endmodule(R"(^ENDMODULE$)");
   static const std::regex proc("^\\s*PROC " + kName + "\\(\\)$");
   static const std::regex endproc(R"(^\s*ENDPROC$)");
-  static const std::regex jointtarget("^\\s*CONST jointtarget " + kName + ":=\\[\\[" +
+  static const std::string pose = "\\[\\[" + repeat_joined(kNum, 3, ",") + "\\],\\[" + repeat_joined(kNum, 4, ",") + "\\]\\]";
+  static const std::string load = "\\[" + kNum + ",\\[" + repeat_joined(kNum, 3, ",") + "\\],\\[1,0,0,0\\],0,0,0\\]";
+  static const std::regex jointtarget("^\\s*LOCAL CONST jointtarget " + kName + ":=\\[\\[" +
                                       repeat_joined(kNum, 6, ",") + "\\],\\[" +
                                       repeat_joined("9E\\+09", 6, ",") + "\\]\\];$");
-  static const std::regex move("^\\s*MoveAbsJ " + kName + ",(v[0-9]+|vmax),(fine|z[0-9]+),tool0;$");
-  static const std::regex setdo(R"(^\s*SetDO doGripper([0-9]+),([01]);$)");
+  static const std::regex tooldata("^\\s*LOCAL PERS tooldata " + kName + ":=\\[TRUE," + pose + "," + load + "\\];$");
+  static const std::regex loaddata("^\\s*LOCAL PERS loaddata " + kName + ":=" + load + ";$");
+  static const std::regex wobjdata("^\\s*LOCAL PERS wobjdata " + kName + ":=\\[FALSE,TRUE,\"\"," + pose +
+                                   ",\\[\\[0,0,0\\],\\[1,0,0,0\\]\\]\\];$");
+  static const std::regex move("^\\s*MoveAbsJ " + kName + ",(v[0-9]+|vmax),(fine|z[0-9]+)," + kName + "\\\\WObj:=" +
+                               kName + ";$");
+  static const std::regex setdo("^\\s*SetDO " + kName + ",([01]);$");
+  static const std::regex gripload("^\\s*GripLoad " + kName + ";$");
   static const std::regex wait("^\\s*WaitTime " + kNum + ";$");
   static const std::regex velset(R"(^\s*VelSet ([0-9]+),([0-9]+);$)");
   static const std::regex accset(R"(^\s*AccSet ([0-9]+),([0-9]+);$)");
@@ -274,8 +359,15 @@ ReadProgram read_rapid(const std::string& text) {
   ReadProgram program;
   Where where{"rapid", 0};
   int depth = 0;  // 0 outside, 1 in MODULE, 2 in PROC
-  bool seen_module = false, seen_main = false;
+  bool seen_module = false;
   std::map<std::string, std::array<double, 6>> targets;
+  std::map<std::string, double> tools, loads = {{"load0", 0.0}};
+  std::set<std::string> wobjs;
+  std::string signal;
+  auto pose_of = [](const std::smatch& m, int first, const Where& at) {
+    auto n = [&](int k) { return number(m[first + k]); };
+    return pose_mm(n(0), n(1), n(2), unit_quaternion(n(3), n(4), n(5), n(6), at));
+  };
   std::vector<std::pair<std::string, std::size_t>> references;  // checked at the end
   std::set<std::string> procs;
   for (const std::string& line : lines_of(text, where.file)) {
@@ -293,7 +385,8 @@ ReadProgram read_rapid(const std::string& text) {
     } else if (std::regex_match(line, m, proc)) {
       if (depth != 1) where.fail("PROC outside MODULE or nested");
       if (!procs.insert(m[1]).second) where.fail("PROC declared twice");
-      seen_main = seen_main || m[1] == "main";
+      if (m[1] != program.name + "_run") where.fail("the routine is not named after the module: " + m[1].str());
+      program.entry = m[1];
       depth = 2;
     } else if (std::regex_match(line, endproc)) {
       if (depth != 2) where.fail("ENDPROC without PROC");
@@ -303,16 +396,38 @@ ReadProgram read_rapid(const std::string& text) {
       std::array<double, 6> a{};
       for (int i = 0; i < 6; ++i) a[static_cast<std::size_t>(i)] = number(m[i + 2]);
       if (!targets.emplace(m[1], a).second) where.fail("jointtarget declared twice");
+    } else if (std::regex_match(line, m, tooldata)) {
+      if (depth != 1) where.fail("data declaration inside a routine or outside the module");
+      const double mass = number(m[9]);
+      if (!(mass > 0.0)) where.fail("a tool without mass");
+      if (!tools.emplace(m[1], mass).second) where.fail("tooldata declared twice");
+      program.tool = pose_of(m, 2, where);
+    } else if (std::regex_match(line, m, loaddata)) {
+      if (depth != 1) where.fail("data declaration inside a routine or outside the module");
+      if (!loads.emplace(m[1], number(m[2])).second) where.fail("loaddata declared twice");
+    } else if (std::regex_match(line, m, wobjdata)) {
+      if (depth != 1) where.fail("data declaration inside a routine or outside the module");
+      if (!wobjs.insert(m[1]).second) where.fail("wobjdata declared twice");
+      program.base_T_world = pose_of(m, 2, where);
     } else if (depth != 2) {
       where.fail("statement outside a PROC: " + line);
     } else if (std::regex_match(line, m, move)) {
       if (!speeds.count(m[2]) || !zones.count(m[3])) where.fail("unknown speeddata or zonedata");
+      if (!tools.count(m[4]) || !wobjs.count(m[5])) where.fail("an undeclared tool or work object");
+      if (program.initial_load_kg < 0.0) where.fail("a move before the first GripLoad");
       references.emplace_back(m[1], where.line);
       ReadMove read;
       read.exact_stop = m[3] == "fine";
       program.moves.push_back(read);
     } else if (std::regex_match(line, m, setdo)) {
-      gripper_event(program, std::stoi(m[1]), std::stoi(m[2]), where);
+      if (!signal.empty() && signal != m[1]) where.fail("the gripper signal changes");
+      signal = m[1];
+      gripper_event(program, 0, std::stoi(m[2]), where);
+    } else if (std::regex_match(line, m, gripload)) {
+      const auto found = loads.find(m[1]);
+      if (found == loads.end()) where.fail("GripLoad of an undeclared loaddata " + m[1].str());
+      if (tools.size() != 1) where.fail("GripLoad needs the one tool declared first");
+      load_change(program, tools.begin()->second + found->second, where);
     } else if (std::regex_match(line, m, wait)) {
       hold(program, number(m[1]), where);
     } else if (std::regex_match(line, m, velset)) {
@@ -327,7 +442,9 @@ ReadProgram read_rapid(const std::string& text) {
     }
   }
   if (depth != 0 || !seen_module) where.fail("unbalanced MODULE … ENDMODULE");
-  if (!seen_main) where.fail("no PROC main()");
+  if (program.entry.empty()) where.fail("no entry routine");
+  program.gripper_output = -1;  // RAPID names its signal: ReadProgram::signal
+  program.signal = signal;
   for (std::size_t k = 0; k < references.size(); ++k) {
     const auto found = targets.find(references[k].first);
     if (found == targets.end()) {
@@ -360,7 +477,7 @@ bool add_sample(ReadProgram& program, const std::array<double, 6>& q, double tim
 
 }  // namespace
 
-ReadProgram read_ros(const std::string& text) {
+ReadProgram read_ros(const std::string& text, bool ros1) {
   Where where{"ros yaml", 0};
   const YAML::Node root = YAML::Load(text);
   auto expect_keys = [&](const YAML::Node& map, std::set<std::string> keys,
@@ -373,8 +490,13 @@ ReadProgram read_ros(const std::string& text) {
     if (!keys.empty()) where.fail(what + " lacks " + *keys.begin());
   };
   expect_keys(root, {"header", "joint_names", "points"}, "the message");
-  expect_keys(root["header"], {"seq", "stamp", "frame_id"}, "header");
-  expect_keys(root["header"]["stamp"], {"secs", "nsecs"}, "header.stamp");
+  const std::string sec = ros1 ? "secs" : "sec", nanosec = ros1 ? "nsecs" : "nanosec";
+  if (ros1) {
+    expect_keys(root["header"], {"seq", "stamp", "frame_id"}, "header");
+  } else {
+    expect_keys(root["header"], {"stamp", "frame_id"}, "header");
+  }
+  expect_keys(root["header"]["stamp"], {sec, nanosec}, "header.stamp");
 
   ReadProgram program;
   for (const auto& name : root["joint_names"])
@@ -384,9 +506,9 @@ ReadProgram read_ros(const std::string& text) {
   for (const auto& point : root["points"]) {
     ++where.line;  // counts points here
     expect_keys(point, {"positions", "time_from_start"}, "a point");
-    expect_keys(point["time_from_start"], {"secs", "nsecs"}, "time_from_start");
-    const auto secs = point["time_from_start"]["secs"].as<long long>();
-    const auto nsecs = point["time_from_start"]["nsecs"].as<long long>();
+    expect_keys(point["time_from_start"], {sec, nanosec}, "time_from_start");
+    const auto secs = point["time_from_start"][sec].as<long long>();
+    const auto nsecs = point["time_from_start"][nanosec].as<long long>();
     if (secs < 0 || nsecs < 0 || nsecs >= 1'000'000'000) where.fail("bad time_from_start");
     const double t = static_cast<double>(secs) + static_cast<double>(nsecs) * 1e-9;
     if (!(t > previous)) where.fail("time_from_start does not increase");
@@ -403,13 +525,17 @@ ReadProgram read_csv(const std::string& text) {
   static const std::regex row("^" + repeat_joined(kNum, 7, ",") + ",([01])$");
   Where where{"csv", 0};
   ReadProgram program;
-  const auto lines = lines_of(text, where.file);
+  auto lines = lines_of(text, where.file);
+  std::size_t comments = 0;
+  while (comments < lines.size() && lines[comments].rfind("# ", 0) == 0) ++comments;
+  lines.erase(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(comments));
+  where.line = comments;
   if (lines.empty() || lines[0] != "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper")
     where.fail("wrong header");
   int state = -1;
   double previous = -1.0;
   for (std::size_t n = 1; n < lines.size(); ++n) {
-    where.line = n + 1;
+    where.line = comments + n + 1;
     std::smatch m;
     if (!std::regex_match(lines[n], m, row)) where.fail("not a row of 8 numbers: " + lines[n]);
     const double t = number(m[1]);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "export/motion.hpp"
+#include "export/program.hpp"
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::exporter::test {
@@ -30,10 +31,23 @@ inline const kinematics::Robot& robot(const std::string& name) {
   return found->second;
 }
 
+/// The provenance and payload the export tests give every program: a pipe of 0.75 kg whose
+/// centre of gravity is off the TCP in every axis.
+inline ProgramInfo test_info(const std::string& order_id = "pipegrasp-job") {
+  ProgramInfo info;
+  info.order_id = order_id;
+  info.pipegrasp_version = "9.8.7";
+  info.input_hash = "0123456789abcdef0123456789abcdef";
+  info.payload_mass_kg = 0.75;
+  info.payload_cog_tcp_m = Eigen::Vector3d(0.01, -0.02, 0.03);
+  return info;
+}
+
 /// A small job from known joint values, within the limits of every shipped robot: pre-grasp,
 /// one approach point, the grasp, a 3-waypoint carry, the release and two retreat points.
 /// The values carry 12 digits so that the exporters' precision is exercised.
-inline Motion known_motion(const kinematics::Robot& r, const MotionSettings& settings = {}) {
+/// With `homed`, the job starts and ends at a home pose.
+inline Motion known_motion(const kinematics::Robot& r, const MotionSettings& settings = {}, bool homed = false) {
   const kinematics::Joints grasp{0.312345678901,  -0.423456789012, 0.534567890123,
                                  -0.645678901234, 0.756789012345,  -0.867890123456};
   const kinematics::Joints step{0.051234567891, -0.032345678912, 0.043456789123,
@@ -52,6 +66,7 @@ inline Motion known_motion(const kinematics::Robot& r, const MotionSettings& set
   plan.retreat = {
       {release[0], release[1] - 0.1, release[2] + 0.07, release[3], release[4], release[5]},
       {release[0] - 0.3, release[1] - 0.25, release[2] + 0.2, 0.0, release[4], 0.0}};
+  if (homed) plan.home = kinematics::Joints{0.2, -0.7, 0.8, -0.5, 0.9, -0.6};
   return build_motion(r, plan, settings);
 }
 

@@ -11,12 +11,15 @@ mounting:
   rpy_deg: [180, 0, 0]
 flange_to_tcp:
   # Midway between the closed fingertips: z is the approach, y the direction the fingers close.
-  position_mm: [0, 0, 165]
-  rpy_deg: [0, 0, 0]
+  # Turned, to exercise the tool's orientation in the programs.
+  position_mm: [5, -10, 165]
+  rpy_deg: [10, 20, 30]
 gripper:
   description: >-
     Two-finger parallel gripper (Schunk PGN-plus 100 class) on a 20 mm adapter plate, with
     fingers closed on a pipe of up to 20 mm OD.
+  mass_kg: 2
+  cog_mm: [3, -4, 60]
   collision:
     - {name: gripper_body, box: {size_mm: [80, 100, 90]}, pose: {position_mm: [0, 0, 45], rpy_deg: [0, 0, 0]}}
     - {name: finger_left, box: {size_mm: [20, 15, 90]}, pose: {position_mm: [0, 17.5, 135], rpy_deg: [0, 0, 0]}}
@@ -32,3 +35,4 @@ controller:
   joint_signs: [-1, 1, -1, 1, -1, 1]
   joint_offsets_deg: [90, 0, 0, 0, 0, 180]
   gripper_output: 12
+  gripper_signal: doGrip_A12

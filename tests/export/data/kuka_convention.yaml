@@ -10,8 +10,9 @@ mounting:
   rpy_deg: [180, 0, 0]
 flange_to_tcp:
   # Midway between the closed fingertips: z is the approach, y the direction the fingers close.
-  position_mm: [0, 0, 165]
-  rpy_deg: [0, 0, 0]
+  # Turned, to exercise the tool's orientation in the programs.
+  position_mm: [5, -10, 165]
+  rpy_deg: [-40, 75, 120]
 gripper:
   description: >-
     Two-finger parallel gripper (Schunk PGN-plus 100 class) on a 20 mm adapter plate, with

@@ -1,4 +1,5 @@
-# trajectory_msgs/JointTrajectory: pipegrasp_job for abb_irb2400_10, written by pipegrasp.
+# ROS 1 trajectory_msgs/JointTrajectory pipegrasp_job_a33fa4 for abb_irb2400_10, written by pipegrasp 9.8.7
+# order pipegrasp-job, input hash 0123456789abcdef0123456789abcdef
 # Positions are URDF joint values (rad). The robot must stand at the first point when
 # the trajectory starts. The gripper is not part of the message: it closes and opens
 # while the robot holds still between two points with equal positions.

@@ -1,0 +1,43 @@
+# ROS 2 trajectory_msgs/msg/JointTrajectory pipegrasp_job_a33fa4 for abb_irb2400_10, written by pipegrasp 9.8.7
+# order pipegrasp-job, input hash 0123456789abcdef0123456789abcdef
+# Positions are URDF joint values (rad). The robot must stand at the first point when
+# the trajectory starts. The gripper is not part of the message: it closes and opens
+# while the robot holds still between two points with equal positions.
+header:
+  stamp: {sec: 0, nanosec: 0}
+  frame_id: ""
+joint_names: ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"]
+points:
+  # move 0: pre_grasp
+  - positions: [0.312345679, -0.623456789, 0.684567890, -0.645678901, 0.856789012, -0.867890123]
+    time_from_start: {sec: 0, nanosec: 0}
+  # move 1: approach
+  - positions: [0.312345679, -0.523456789, 0.609567890, -0.645678901, 0.806789012, -0.867890123]
+    time_from_start: {sec: 0, nanosec: 391000000}
+  # move 2: grasp
+  - positions: [0.312345679, -0.423456789, 0.534567890, -0.645678901, 0.756789012, -0.867890123]
+    time_from_start: {sec: 0, nanosec: 782000000}
+  # move 2: grasp, holding while the gripper closes
+  - positions: [0.312345679, -0.423456789, 0.534567890, -0.645678901, 0.756789012, -0.867890123]
+    time_from_start: {sec: 1, nanosec: 282000000}
+  # move 3: carry
+  - positions: [0.363580247, -0.455802468, 0.578024679, -0.581111010, 0.701110100, -0.791101000]
+    time_from_start: {sec: 1, nanosec: 562000000}
+  # move 4: carry
+  - positions: [0.414814815, -0.488148147, 0.621481468, -0.516543119, 0.645431188, -0.714311877]
+    time_from_start: {sec: 1, nanosec: 842000000}
+  # move 5: carry
+  - positions: [0.466049383, -0.520493826, 0.664938257, -0.451975228, 0.589752275, -0.637522753]
+    time_from_start: {sec: 2, nanosec: 122000000}
+  # move 6: release
+  - positions: [0.517283950, -0.552839505, 0.708395047, -0.387407336, 0.534073363, -0.560733630]
+    time_from_start: {sec: 2, nanosec: 402000000}
+  # move 6: release, holding while the gripper opens
+  - positions: [0.517283950, -0.552839505, 0.708395047, -0.387407336, 0.534073363, -0.560733630]
+    time_from_start: {sec: 2, nanosec: 902000000}
+  # move 7: retreat
+  - positions: [0.517283950, -0.652839505, 0.778395047, -0.387407336, 0.534073363, -0.560733630]
+    time_from_start: {sec: 3, nanosec: 293000000}
+  # move 8: retreat
+  - positions: [0.217283950, -0.802839505, 0.908395047, 0.000000000, 0.534073363, 0.000000000]
+    time_from_start: {sec: 4, nanosec: 2000000}
