@@ -73,9 +73,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// Bump when result.json's content for the same inputs changes, so old results are redone.
-constexpr std::uint64_t kResultFormat = 1;
-
 struct BatchOptions {
   std::string dir, out, cache{cache::kDefaultCachePath}, shard = "1/1", root;
   int jobs = 1;
@@ -226,21 +223,6 @@ std::string read_bytes(const fs::path& file) {
   text << in.rdbuf();
   if (!in && !in.eof()) throw std::runtime_error("cannot read " + file.string());
   return text.str();
-}
-
-std::string input_hash(const fs::path& order_file, const std::string& context, const parse::OptimiserSettings& s) {
-  cache::ContentHasher h;
-  h.add_label("pipegrasp.batch_input").add_uint(kResultFormat);
-  h.add_label("order_file").add_file(order_file);
-  h.add_label("context").add_string(context);
-  h.add_label("optimiser").add_string(s.algorithm).add_string(s.strategy).add_uint(s.seed).add_int(s.max_iterations);
-  h.add_bool(s.target_cost.has_value()).add_double(s.target_cost.value_or(0));
-  const auto& b = s.bees;
-  for (int v : {b.ns, b.ne, b.nb, b.nre, b.nrb, b.stlim}) h.add_int(v);
-  h.add_double(b.neighbourhood).add_double(b.shrink);
-  h.add_int(s.ga.population).add_double(s.ga.mutation_rate);
-  h.add_int(s.pso.population).add_double(s.pso.connectivity);
-  return h.hex_digest();
 }
 
 std::string format_seconds(double seconds) {
@@ -438,7 +420,7 @@ std::string summary_html(const std::vector<Row>& rows, const nlohmann::ordered_j
 }
 
 void fill_from_result(Row& row, const nlohmann::ordered_json& doc) {
-  row.status = doc.at("status").get<std::string>() == "optimal" ? "ok" : "infeasible";
+  row.status = is_feasible_status(doc.at("status").get<std::string>()) ? "ok" : "infeasible";
   row.grasp = doc.at("grasp").at("label").get<std::string>();
   if (!doc.at("cost").at("total").is_null()) row.cost = doc.at("cost").at("total").get<double>();
   row.constraint_cost = doc.at("constraint_cost").get<int>();

@@ -13,6 +13,7 @@
 #include "export/program.hpp"
 #include "order_context.hpp"
 #include "order_outputs.hpp"
+#include "result_json.hpp"
 
 namespace pipegrasp::cli {
 namespace {
@@ -86,7 +87,7 @@ void add_export_command(CLI::App& app) {
       evaluate::evaluate(problem, workspace, g, evaluation, &report);
       files.push_back({"report.html", exporter::render_report_html(report_data(context, g, report, result, {}))});
     } else {
-      if (result.value("status", std::string()) != "optimal") {
+      if (!is_feasible_status(result.value("status", std::string()))) {
         throw InputError({options->result}, "status", "the result is infeasible: there is no job to export");
       }
       const auto& waypoints = result["waypoints"];
@@ -110,7 +111,7 @@ void add_export_command(CLI::App& app) {
           context, path, evaluate::plan_approach_retreat(problem, g, path.front(), path.back()), "approach");
       try {
         files = exporter::export_program(problem.robot(), motion, format,
-                                         exporter::program_name_from(context.order.id));
+                                         program_info(context, g, result.value("input_hash", std::string())));
       } catch (const exporter::ExportError& e) {
         throw InputError({"<command line>"}, "--format", e.what());
       }

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <thread>
 
+#include "cache_keys.hpp"
 #include "commands.hpp"
 #include "order_context.hpp"
 #include "order_outputs.hpp"
@@ -62,7 +63,8 @@ void add_run_command(CLI::App& app) {
     const frame::GridGrasp& best = outcome.best;
     const evaluate::GraspReport& report = outcome.report;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const auto doc = result_json(context, best, report, run);
+    auto doc = result_json(context, best, report, run);
+    doc["input_hash"] = input_hash(context.order.file, context_key(*context.problem, options->single_ik), settings);
     publish_order_outputs(file, doc.dump(2) + "\n",
                           [&] { write_order_outputs(context, best, report, doc, file.parent_path()); });
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "

@@ -43,7 +43,7 @@ std::string command_line(int argc, char** argv) {
 int main(int argc, char** argv) {
   CLI::App app{"pipegrasp: grasp pose optimisation for robotic pipe-assembly cells", "pipegrasp"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pipegrasp 0.1.0");
+  app.set_version_flag("--version", "pipegrasp " PIPEGRASP_VERSION);
 #ifdef PIPEGRASP_BENCH_BINARY
   pipegrasp::cli::add_bench_command(app, command_line(argc, argv));
 #else

@@ -1,6 +1,10 @@
 #include "order_outputs.hpp"
 
+#include <cmath>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "core/input_error.hpp"
 #include "export/program.hpp"
@@ -12,19 +16,149 @@ namespace {
 
 exporter::Vec3 vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// Roll, pitch, yaw (deg) of R = Rz(yaw)·Ry(pitch)·Rx(roll), the orders' rpy_deg.
+exporter::Vec3 rpy_deg(const Eigen::Matrix3d& r) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  return {std::atan2(r(2, 1), r(2, 2)) * kDeg, std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) * kDeg,
+          std::atan2(r(1, 0), r(0, 0)) * kDeg};
+}
+
 SourceLocation order_location(const OrderContext& context) { return {context.order.file.string()}; }
+
+// 3 × 4 row-major [R | p] of a pose.
+std::array<double, 12> pose12(const Eigen::Isometry3d& pose) {
+  std::array<double, 12> out{};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(4 * r + c)] = pose.matrix()(r, c);
+  }
+  return out;
+}
+
+exporter::ReportSolid solid(const std::string& name, const std::string& group, const kinematics::CollisionPrimitive& p) {
+  using Shape = kinematics::CollisionPrimitive::Shape;
+  exporter::ReportSolid out;
+  out.name = name;
+  out.group = group;
+  switch (p.shape) {
+    case Shape::box: out.shape = exporter::ReportSolid::Shape::box; out.size = vec3(p.box_size); break;
+    case Shape::cylinder: out.shape = exporter::ReportSolid::Shape::cylinder; out.size = {p.radius, p.length, 0}; break;
+    case Shape::sphere: out.shape = exporter::ReportSolid::Shape::sphere; out.size = {p.radius, 0, 0}; break;
+  }
+  return out;
+}
+
+std::optional<std::string> read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The 3D view: the cell, and the robot, the gripper and the pipe at every frame of the job (or,
+// without a job, at every waypoint).
+exporter::ReportScene report_scene(const OrderContext& context, const evaluate::GraspReport& report) {
+  const evaluate::Problem& problem = *context.problem;
+  const kinematics::Robot& robot = problem.robot();
+  const auto& trajectory = problem.trajectory();
+  exporter::ReportScene scene;
+  const std::filesystem::path three = PIPEGRASP_THREE_JS_DIR;
+  const auto three_js = read_text(three / "three.min.js");
+  const auto controls = read_text(three / "examples/js/controls/OrbitControls.js");
+  if (!three_js || !controls) {
+    scene.unavailable = "three.js was not found in " + three.string() + " (Debian's libjs-three)";
+    return scene;
+  }
+  scene.three_js = *three_js;
+  scene.orbit_controls_js = *controls;
+
+  // Each frame: a configuration and the pipe's pose.
+  struct Frame {
+    std::string label;
+    kinematics::Joints q;
+    Eigen::Isometry3d pipe;
+  };
+  std::vector<Frame> frames;
+  const bool feasible = report.score.feasible();
+  if (feasible && job_refusal(report).empty()) {
+    std::vector<kinematics::Joints> path;
+    for (const auto& wp : report.waypoints) path.push_back(wp.joints);
+    const exporter::Motion motion = job_motion(context, path, report.approach, "export");
+    std::size_t waypoint = 0;
+    for (std::size_t k = 0; k < motion.moves.size(); ++k) {
+      const exporter::Move& move = motion.moves[k];
+      if (move.kind == exporter::MoveKind::carry || move.kind == exporter::MoveKind::release) ++waypoint;
+      frames.push_back({std::to_string(k) + ": " + std::string(exporter::to_string(move.kind)) +
+                            (move.kind == exporter::MoveKind::carry ? " to waypoint " + std::to_string(waypoint) : ""),
+                        move.q, trajectory[std::min(waypoint, trajectory.size() - 1)]});
+    }
+  } else {
+    const kinematics::Joints rest = robot.home().value_or(robot.zero_configuration());
+    for (std::size_t i = 0; i < trajectory.size(); ++i) {
+      frames.push_back({"waypoint " + std::to_string(i) + (feasible ? "" : " (no robot path: the robot stands at rest)"),
+                        feasible ? report.waypoints[i].joints : rest, trajectory[i]});
+    }
+  }
+  for (const Frame& f : frames) scene.frames.push_back(f.label);
+
+  for (const collision::Obstacle& o : problem.collision_model().cell().obstacles()) {
+    exporter::ReportSolid s;
+    s.name = o.name;
+    s.group = "cell";
+    switch (o.shape) {
+      case collision::Obstacle::Shape::box: s.shape = exporter::ReportSolid::Shape::box; s.size = vec3(o.box_size); break;
+      case collision::Obstacle::Shape::cylinder: s.shape = exporter::ReportSolid::Shape::cylinder; s.size = {o.radius, o.length, 0}; break;
+      case collision::Obstacle::Shape::sphere: s.shape = exporter::ReportSolid::Shape::sphere; s.size = {o.radius, 0, 0}; break;
+      case collision::Obstacle::Shape::mesh: continue;  // not drawn: the view has primitives only
+    }
+    s.poses.push_back(pose12(o.world_pose));
+    scene.solids.push_back(std::move(s));
+  }
+  std::vector<Eigen::Isometry3d> links(robot.links().size());
+  const std::size_t first_robot = scene.solids.size();
+  for (const auto& link : robot.links()) {
+    for (const auto& p : link.collision) scene.solids.push_back(solid(p.name, "robot", p));
+  }
+  for (const auto& p : robot.gripper_collision()) scene.solids.push_back(solid(p.name, "gripper", p));
+  const frame::PipeFrame& pipe = problem.pipe();
+  const std::size_t first_pipe = scene.solids.size();
+  for (const auto& section : pipe.sections()) {
+    kinematics::CollisionPrimitive tube;
+    tube.shape = kinematics::CollisionPrimitive::Shape::cylinder;
+    tube.radius = section.outer_diameter_m / 2;
+    tube.length = section.length_m;
+    scene.solids.push_back(solid("pipe " + section.id, "pipe", tube));
+  }
+  for (const Frame& f : frames) {
+    robot.link_poses(f.q, links);
+    std::size_t k = first_robot;
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      for (const auto& p : robot.links()[l].collision) scene.solids[k++].poses.push_back(pose12(links[l] * p.pose));
+    }
+    const Eigen::Isometry3d flange = robot.flange_pose(f.q);
+    for (const auto& p : robot.gripper_collision()) scene.solids[k++].poses.push_back(pose12(flange * p.pose));
+    for (std::size_t i = 0; i < pipe.sections().size(); ++i) {
+      const frame::Section& section = pipe.sections()[i];
+      Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+      local.translation() = pipe.point_on(static_cast<int>(i), section.length_m / 2);
+      local.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), section.direction).toRotationMatrix();
+      scene.solids[first_pipe + i].poses.push_back(pose12(f.pipe * local));
+    }
+  }
+  return scene;
+}
 
 }  // namespace
 
 exporter::Motion job_motion(const OrderContext& context, const std::vector<kinematics::Joints>& path,
                             const evaluate::ApproachRetreat& planned, const std::string& field) {
-  for (const evaluate::LegResult* leg : {&planned.approach, &planned.retreat}) {
-    if (!leg->complete || (!leg->ok && context.order.approach.checked)) {
-      throw InputError(order_location(context), field, "cannot build the job: " + leg->failure);
-    }
-    if (!leg->ok) std::cerr << "pipegrasp: warning: " << leg->failure << " (approach.checked is false)\n";
+  if (!planned.job_ok()) {
+    throw InputError(order_location(context), field,
+                     "no robot program: nothing that fails its approach, retreat or home check is exported: " +
+                         planned.job_failure());
   }
   exporter::MotionPlan plan;
+  if (planned.from_home) plan.home = planned.from_home->q.front();
   plan.pre_grasp = planned.approach.q.front();
   plan.approach.assign(planned.approach.q.begin() + 1, planned.approach.q.end() - 1);
   plan.path = path;
@@ -40,6 +174,19 @@ exporter::Motion job_motion(const OrderContext& context, const std::vector<kinem
   }
 }
 
+exporter::ProgramInfo program_info(const OrderContext& context, const frame::GridGrasp& g,
+                                   const std::string& input_hash) {
+  const evaluate::Problem& problem = *context.problem;
+  exporter::ProgramInfo info;
+  info.order_id = context.order.id;
+  info.pipegrasp_version = PIPEGRASP_VERSION;
+  info.input_hash = input_hash;
+  info.payload_mass_kg = problem.pipe().total_mass_kg();
+  const Eigen::Isometry3d pipe_T_tcp = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
+  info.payload_cog_tcp_m = pipe_T_tcp.inverse() * problem.pipe().centre_of_mass_m();
+  return info;
+}
+
 exporter::ReportData report_data(const OrderContext& context, const frame::GridGrasp& g,
                                  const evaluate::GraspReport& report, const nlohmann::ordered_json& result,
                                  const std::vector<std::string>& program_files) {
@@ -48,7 +195,7 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
   exporter::ReportData d;
   d.order_id = context.order.id;
   d.robot = problem.robot().name();
-  d.status = score.feasible() ? "optimal" : "infeasible";
+  d.status = result.value("status", std::string(score.feasible() ? "best_found" : "infeasible"));
   d.algorithm = result.value("algorithm", std::string("evaluate"));
   d.certified = result.value("certified", false);
   d.grasp_label = problem.grid().label(problem.pipe(), g);
@@ -67,6 +214,10 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     w.contact = wp.contact;
     w.ik_solutions = wp.ik_solutions;
     w.free_solutions = wp.free_solutions;
+    w.pipe_position_m = vec3(wp.pipe_pose.translation());
+    w.pipe_rpy_deg = rpy_deg(wp.pipe_pose.linear());
+    w.tcp_position_m = vec3(wp.tcp_pose.translation());
+    w.tcp_from_base_m = (wp.tcp_pose.translation() - problem.robot().world_T_base().translation()).norm();
     if (score.feasible()) {
       w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
       w.objective_values.assign(wp.terms.value.begin(), wp.terms.value.end());
@@ -115,6 +266,7 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     d.pipe.shape_waypoint = static_cast<int>(worst);
   }
   d.program_files = program_files;
+  d.scene = report_scene(context, report);
   return d;
 }
 
@@ -125,7 +277,6 @@ std::vector<std::filesystem::path> write_order_outputs(const OrderContext& conte
   const parse::Order& order = context.order;
   const auto& formats = order.export_formats;
   if (formats.empty()) return {};
-  const bool feasible = report.score.feasible();
   std::vector<exporter::ExportedFile> files;
   bool want_report = false;
   bool have_programs = false;
@@ -136,15 +287,16 @@ std::vector<std::filesystem::path> write_order_outputs(const OrderContext& conte
     }
     have_programs = true;
   }
-  if (have_programs && feasible) {
+  const std::string refusal = have_programs ? job_refusal(report) : "";
+  if (have_programs && refusal.empty()) {
     std::vector<kinematics::Joints> path;
     for (const auto& wp : report.waypoints) path.push_back(wp.joints);
     const exporter::Motion motion = job_motion(context, path, report.approach, "export");
-    const std::string name = exporter::program_name_from(order.id);
+    const exporter::ProgramInfo info = program_info(context, g, result.value("input_hash", std::string()));
     for (const auto& format : formats) {
       if (format == kReportFormat) continue;
       try {
-        for (auto& file : exporter::export_program(context.problem->robot(), motion, format, name)) {
+        for (auto& file : exporter::export_program(context.problem->robot(), motion, format, info)) {
           files.push_back(std::move(file));
         }
       } catch (const exporter::ExportError& e) {
@@ -152,7 +304,7 @@ std::vector<std::filesystem::path> write_order_outputs(const OrderContext& conte
       }
     }
   } else if (have_programs) {
-    std::cerr << "pipegrasp: " << order.id << ": no robot program: the order is infeasible\n";
+    std::cerr << "pipegrasp: " << order.id << ": no robot program: " << refusal << '\n';
   }
   std::vector<std::string> names;
   for (const auto& file : files) names.push_back(file.name);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "cache/content_hash.hpp"
 #include "cache_keys.hpp"
 #include "core/input_error.hpp"
 #include "optimise/exhaustive.hpp"
@@ -254,6 +255,24 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     }
   }
   return outcome;
+}
+
+// Bump when result.json's content for the same inputs changes, so old results are redone.
+constexpr std::uint64_t kResultFormat = 2;
+
+std::string input_hash(const std::filesystem::path& order_file, const std::string& context, const parse::OptimiserSettings& s) {
+  cache::ContentHasher h;
+  h.add_label("pipegrasp.batch_input").add_uint(kResultFormat);
+  h.add_label("order_file").add_file(order_file);
+  h.add_label("context").add_string(context);
+  h.add_label("optimiser").add_string(s.algorithm).add_string(s.strategy).add_uint(s.seed).add_int(s.max_iterations);
+  h.add_bool(s.target_cost.has_value()).add_double(s.target_cost.value_or(0));
+  const auto& b = s.bees;
+  for (int v : {b.ns, b.ne, b.nb, b.nre, b.nrb, b.stlim}) h.add_int(v);
+  h.add_double(b.neighbourhood).add_double(b.shrink);
+  h.add_int(s.ga.population).add_double(s.ga.mutation_rate);
+  h.add_int(s.pso.population).add_double(s.pso.connectivity);
+  return h.hex_digest();
 }
 
 }  // namespace pipegrasp::cli

@@ -104,4 +104,10 @@ struct OrderRunOutcome {
 /// loaded, so run an order's context once.
 OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& settings);
 
+/// result.json's `input_hash`: a digest of the order file's contents, its evaluation context
+/// (context_key) and the effective optimiser settings. `batch` skips an order whose result has
+/// the same hash; every program carries it in its header.
+std::string input_hash(const std::filesystem::path& order_file, const std::string& context,
+                       const parse::OptimiserSettings& settings);
+
 }  // namespace pipegrasp::cli

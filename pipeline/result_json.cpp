@@ -1,5 +1,7 @@
 #include "result_json.hpp"
 
+#include <algorithm>
+
 #include "core/pose.hpp"
 
 namespace pipegrasp::cli {
@@ -18,6 +20,21 @@ nlohmann::ordered_json total_or_null(const evaluate::GraspScore& score) {
 
 }  // namespace
 
+const char* result_status(const evaluate::GraspReport& report, const RunInfo& run) {
+  if (!report.score.feasible()) return "infeasible";
+  return run.certified ? "certified_optimum" : "best_found";
+}
+
+bool is_feasible_status(const std::string& status) {
+  return status == "certified_optimum" || status == "best_found";
+}
+
+std::string job_refusal(const evaluate::GraspReport& report) {
+  if (!report.score.feasible()) return "the order is infeasible";
+  if (!report.approach_planned) return "the approach and retreat were not planned";
+  return report.approach.job_failure();
+}
+
 nlohmann::ordered_json result_json(const OrderContext& context, const frame::GridGrasp& g,
                                    const evaluate::GraspReport& report, const RunInfo& run) {
   const evaluate::Problem& problem = *context.problem;
@@ -26,7 +43,7 @@ nlohmann::ordered_json result_json(const OrderContext& context, const frame::Gri
   nlohmann::ordered_json doc;
   doc["order"] = context.order.id;
   doc["order_file"] = context.order.file.generic_string();
-  doc["status"] = score.feasible() ? "optimal" : "infeasible";
+  doc["status"] = result_status(report, run);
   doc["algorithm"] = run.algorithm;
   doc["strategy"] = run.strategy ? nlohmann::ordered_json(*run.strategy) : nlohmann::ordered_json(nullptr);
   doc["seed"] = run.seed ? nlohmann::ordered_json(*run.seed) : nlohmann::ordered_json(nullptr);
@@ -79,8 +96,21 @@ nlohmann::ordered_json result_json(const OrderContext& context, const frame::Gri
       if (!planned.ok()) approach["failure"] = planned.failure();
       approach["approach_samples"] = planned.approach.samples;
       approach["retreat_samples"] = planned.retreat.samples;
+      if (planned.from_home && planned.to_home) {
+        const bool home_ok = planned.from_home->ok && planned.to_home->ok;
+        nlohmann::ordered_json home{{"status", home_ok ? "ok" : "failed"}};
+        if (!home_ok) home["failure"] = planned.from_home->ok ? planned.to_home->failure : planned.from_home->failure;
+        approach["home"] = std::move(home);
+      }
     }
     doc["approach"] = std::move(approach);
+  }
+  const auto& formats = context.order.export_formats;
+  if (std::any_of(formats.begin(), formats.end(), [](const std::string& f) { return f != "report"; })) {
+    const std::string refusal = job_refusal(report);
+    nlohmann::ordered_json programs{{"status", refusal.empty() ? "written" : "refused"}};
+    if (!refusal.empty()) programs["reason"] = refusal;
+    doc["programs"] = std::move(programs);
   }
   doc["evaluations"] = run.evaluations;
   doc["cache_hits"] = run.cache_hits;

@@ -39,6 +39,20 @@ struct RunInfo {
 /// "ok", "unreachable" or "colliding", as result.json, the report and `cache show` spell them.
 const char* waypoint_status_name(evaluate::WaypointStatus status);
 
+/// What result.json's `status` says of grasp `report` found by `run`: "certified_optimum" when
+/// the search certified it (exhaustive), "best_found" for any other feasible grasp,
+/// "infeasible" otherwise.
+const char* result_status(const evaluate::GraspReport& report, const RunInfo& run);
+/// result.json's `status` values that name a feasible grasp, whose job can be exported.
+bool is_feasible_status(const std::string& status);
+
+/// Why no robot program may be written for `report`'s grasp, or "" when one may: the order is
+/// infeasible, or its approach or retreat was not planned, has no continuous IK solution or
+/// collides. The approach and retreat are checked before any export, also for orders with
+/// `approach.checked: false` (where they do not count in the search), so that nothing known to
+/// collide is exported.
+std::string job_refusal(const evaluate::GraspReport& report);
+
 /// The result document for grasp `g` of the context's order, with `report` its detailed
 /// evaluation.
 nlohmann::ordered_json result_json(const OrderContext& context, const frame::GridGrasp& g,

@@ -46,7 +46,12 @@ properties:
   order_file:
     description: "the order file as given to the command (relative to its working directory); `pipegrasp export` reads it unless --order is given"
     type: string
-  status: {enum: [optimal, infeasible]}
+  status:
+    description: >-
+      what is known of the grasp: certified_optimum when the search certified it (the exhaustive
+      search of the whole grid, `certified` true), best_found for the best feasible grasp a
+      metaheuristic or a single evaluation found, infeasible when no feasible grasp was found
+    enum: [certified_optimum, best_found, infeasible]
   algorithm: {enum: [bees, ga, pso, exhaustive, evaluate]}
   strategy: {type: [string, "null"]}
   seed: {type: [integer, "null"]}
@@ -92,6 +97,29 @@ properties:
       failure: {type: string}
       approach_samples: {type: integer, minimum: 0}
       retreat_samples: {type: integer, minimum: 0}
+      home:
+        description: >-
+          the joint moves from the robot's home pose to the pre-grasp and from the retreat back
+          home (robot file's home_deg; absent without one), checked like the approach. They do
+          not count in the search; a failure refuses the programs.
+        type: object
+        additionalProperties: false
+        required: [status]
+        properties:
+          status: {enum: [ok, failed]}
+          failure: {type: string}
+  programs:
+    description: >-
+      What became of the robot programs the order's `export:` asks for (absent when it asks for
+      none): written, or refused with the reason. Nothing known to collide is exported: the
+      approach and retreat are checked before export even with approach.checked false, and a
+      failure refuses every program of the order.
+    type: object
+    additionalProperties: false
+    required: [status]
+    properties:
+      status: {enum: [written, refused]}
+      reason: {type: string}
   evaluations: {type: integer, minimum: 0}
   cache_hits: {type: integer, minimum: 0}
   bounded:
@@ -102,7 +130,7 @@ properties:
     minimum: 0
   input_hash:
     description: >-
-      Written by `pipegrasp batch`: digest of the order file, its evaluation context and the
+      Written by `pipegrasp run` and `batch`: digest of the order file, its evaluation context and the
       optimiser settings; a rerun skips the order while it is unchanged.
     type: string
     pattern: "^[0-9a-f]{32}$"

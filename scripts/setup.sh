@@ -13,6 +13,9 @@ packages=(
   # The fault tests (strace: kill -9 at a chosen system call) and the fuzzing test (clang with
   # its libFuzzer and sanitizer runtimes).
   strace clang libclang-rt-14-dev
+  # report.html's 3D view inlines three.js and its OrbitControls; the report test renders it in
+  # headless Chromium.
+  libjs-three chromium
 )
 
 missing=()

@@ -7,6 +7,8 @@ tip_link: tool0
 mounting:
   position_mm: [0, 0, 0]
   rpy_deg: [180, 0, 0]
+# Home: the arm folded up under the rail, clear of the fixture table.
+home_deg: [0, -90, 90, 0, 60, 0]
 flange_to_tcp:
   # Midway between the closed fingertips: z is the approach, y the direction the fingers close.
   position_mm: [0, 0, 165]

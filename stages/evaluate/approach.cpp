@@ -112,7 +112,37 @@ LegResult plan_leg(const collision::CollisionModel& model, collision::CollisionW
   return result;
 }
 
+// The joint move `from` → `to` between the home pose and the job, checked without the pipe.
+LegResult plan_home_move(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
+                         const kinematics::Joints& from, const kinematics::Joints& to, const char* name,
+                         const kinematics::Joints& home, collision::Phase phase) {
+  LegResult result;
+  result.q = {from, to};
+  result.samples = 1;
+  result.complete = true;
+  collision::Contact contact;
+  if (!collision.configuration_free(home, phase, &contact)) {
+    result.ok = false;
+    result.failure = std::string("the home pose: ") + model.describe(contact);
+  } else if (!collision.segment_free(from, to, phase, &contact)) {
+    result.ok = false;
+    result.failure = std::string(name) + ": " + model.describe(contact);
+  }
+  return result;
+}
+
 }  // namespace
+
+const std::string& ApproachRetreat::job_failure() const noexcept {
+  static const std::string none;
+  for (const LegResult* leg : {&approach, &retreat}) {
+    if (!leg->ok || !leg->complete) return leg->failure;
+  }
+  for (const std::optional<LegResult>* leg : {&from_home, &to_home}) {
+    if (*leg && !(*leg)->ok) return (*leg)->failure;
+  }
+  return none;
+}
 
 ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
                                       kinematics::IkSolutions& ik, const ApproachRequest& request,
@@ -124,6 +154,14 @@ ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, co
   if (settings.pipe_attached_on_retreat) collision.attach_pipe(request.tcp_T_pipe, request.grasped_section);
   result.retreat = plan_leg(model, collision, ik, Leg{"retreat", "the release", true}, request.release_tcp,
                             request.release_q, request.distance_m, collision::Phase::carrying, settings);
+  if (request.home && result.approach.complete && result.retreat.complete) {
+    collision.detach_pipe();
+    result.from_home = plan_home_move(model, collision, *request.home, result.approach.q.front(),
+                                      "the move from home to the pre-grasp", *request.home, collision::Phase::at_fixture);
+    result.to_home = plan_home_move(model, collision, result.retreat.q.back(), *request.home,
+                                    "the move from the retreat to home", *request.home, collision::Phase::carrying);
+    if (settings.pipe_attached_on_retreat) collision.attach_pipe(request.tcp_T_pipe, request.grasped_section);
+  }
   return result;
 }
 

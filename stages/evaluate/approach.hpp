@@ -34,6 +34,7 @@
 // The outcome is deterministic: the same problem, grasp and configurations give the same
 // samples, configurations and messages.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,9 +75,17 @@ struct LegResult {
 struct ApproachRetreat {
   LegResult approach;
   LegResult retreat;
+  /// The joint moves home → pre-grasp and retreat end → home (q: the two ends), when the request
+  /// names a home and the approach and retreat are complete. They belong to the job, not to
+  /// the search: ok() leaves them out, job_ok() does not.
+  std::optional<LegResult> from_home, to_home;
   bool ok() const noexcept { return approach.ok && retreat.ok; }
   /// The first failure ("" when ok): the approach's, else the retreat's.
   const std::string& failure() const noexcept { return approach.ok ? retreat.failure : approach.failure; }
+  /// The whole job's legs, home moves included, are free and complete.
+  bool job_ok() const noexcept { return job_failure().empty(); }
+  /// The first failure among the approach, the retreat and the home moves ("" when none).
+  const std::string& job_failure() const noexcept;
 };
 
 /// The two ends of a job's straight legs.
@@ -86,6 +95,10 @@ struct ApproachRequest {
   kinematics::Joints grasp_q;    ///< the chosen configuration at waypoint 0, reaching T_0
   kinematics::Joints release_q;  ///< the chosen configuration at the last waypoint, reaching T_n
   double distance_m = 0;         ///< d ≥ 0
+  /// The robot's home pose: when set, the joint moves home → pre-grasp and retreat end → home
+  /// are checked too (ApproachRetreat::from_home, to_home), each state at the collision model's
+  /// resolution like the approach, without the pipe.
+  std::optional<kinematics::Joints> home;
   /// The grasp B_e^P (tcp_T_pipe is its inverse) and section, for pipe_attached_on_retreat only.
   Eigen::Isometry3d tcp_T_pipe = Eigen::Isometry3d::Identity();
   int grasped_section = -1;

@@ -262,8 +262,10 @@ int approach_cost(State& s, const frame::GridGrasp& g, const std::vector<kinemat
                   GraspReport* report) {
   const bool checked = s.problem->settings().approach.checked;
   if (!checked && !report) return 0;
-  ApproachRetreat planned = plan_approach_retreat(s.problem->collision_model(), s.approach_collision, s.ik,
-                                                  approach_request(*s.problem, g, chosen.front(), chosen.back()));
+  ApproachRequest request = approach_request(*s.problem, g, chosen.front(), chosen.back());
+  // The home moves belong to the job, not to the search: planned for the report only.
+  if (report) request.home = s.problem->robot().home();
+  ApproachRetreat planned = plan_approach_retreat(s.problem->collision_model(), s.approach_collision, s.ik, request);
   const int cost = checked && !planned.ok() ? 1 : 0;
   s.approach_failed = cost > 0;
   if (report) {
@@ -542,8 +544,9 @@ ApproachRetreat plan_approach_retreat(const Problem& problem, const frame::GridG
                                       const kinematics::Joints& grasp_q, const kinematics::Joints& release_q) {
   collision::CollisionWorkspace collision(problem.collision_model());
   auto ik = std::make_unique<kinematics::IkSolutions>();
-  return plan_approach_retreat(problem.collision_model(), collision, *ik,
-                               approach_request(problem, g, grasp_q, release_q));
+  ApproachRequest request = approach_request(problem, g, grasp_q, release_q);
+  request.home = problem.robot().home();
+  return plan_approach_retreat(problem.collision_model(), collision, *ik, request);
 }
 
 }  // namespace pipegrasp::evaluate

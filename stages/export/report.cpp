@@ -20,15 +20,34 @@ std::string fixed(double value, int decimals) {
   std::snprintf(format, sizeof format, "%%.%df", decimals);
   return number(value, format);
 }
+// "(x, y, z) mm" of a point in metres.
+std::string mm_point(const Vec3& p_m) {
+  return "(" + fixed(p_m[0] * 1000.0, 1) + ", " + fixed(p_m[1] * 1000.0, 1) + ", " + fixed(p_m[2] * 1000.0, 1) + ") mm";
+}
 
 
 struct Series {
   std::vector<double> x, y;
 };
 
-// A line plot with markers, its axes labelled with the data range.
+// Tick values for [lo, hi]: multiples of 1, 2 or 5 × 10^k, about five of them; whole numbers
+// only when `whole`.
+std::vector<double> ticks(double lo, double hi, bool whole) {
+  const double raw = (hi - lo) / 5;
+  double step = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * step >= raw) { step *= m; break; }
+  }
+  if (whole) step = std::max(1.0, std::round(step));
+  std::vector<double> out;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) out.push_back(v + 0.0);
+  return out;
+}
+
+// A line plot with markers. The y axis starts at 0 for data that are never negative, so that a
+// small change does not look large; ticks are round numbers, whole numbers on a counted x axis.
 std::string line_plot(const std::string& id, const std::string& title, const std::string& x_label,
-                      const std::string& y_label, const Series& series, bool steps) {
+                      const std::string& y_label, const Series& series, bool steps, bool whole_x) {
   constexpr double W = 520, H = 260, L = 70, R = 20, T = 30, B = 45;
   std::ostringstream svg;
   svg << "<svg id=\"" << id << "\" class=\"plot\" width=\"" << W
@@ -43,18 +62,22 @@ std::string line_plot(const std::string& id, const std::string& title, const std
   double x1 = *std::max_element(series.x.begin(), series.x.end());
   double y0 = *std::min_element(series.y.begin(), series.y.end());
   double y1 = *std::max_element(series.y.begin(), series.y.end());
+  if (y0 >= 0) y0 = 0;
   if (x1 - x0 <= 0) { x0 -= 0.5; x1 += 0.5; }
   if (y1 - y0 <= 0) { const double pad = std::max(std::abs(y0) * 0.05, 0.5); y0 -= pad; y1 += pad; }
+  const std::vector<double> y_ticks = ticks(y0, y1, false);
+  if (!y_ticks.empty()) y1 = std::max(y1, y_ticks.back());
   auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
   auto py = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
   svg << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
       << "\" class=\"frame\"/>\n";
-  for (int k = 0; k <= 4; ++k) {
-    const double yv = y0 + (y1 - y0) * k / 4, xv = x0 + (x1 - x0) * k / 4;
-    svg << "<text x=\"" << L - 5 << "\" y=\"" << number(py(yv) + 4, "%.2f") << "\" text-anchor=\"end\">"
-        << number(yv, "%.4g") << "</text>\n"
-        << "<text x=\"" << number(px(xv), "%.2f") << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">"
-        << number(xv, "%.4g") << "</text>\n";
+  for (const double yv : y_ticks) {
+    svg << "<text class=\"tick\" x=\"" << L - 5 << "\" y=\"" << number(py(yv) + 4, "%.2f") << "\" text-anchor=\"end\">"
+        << number(yv, "%.4g") << "</text>\n";
+  }
+  for (const double xv : ticks(x0, x1, whole_x)) {
+    svg << "<text class=\"tick\" x=\"" << number(px(xv), "%.2f") << "\" y=\"" << H - B + 15
+        << "\" text-anchor=\"middle\">" << number(xv, "%.4g") << "</text>\n";
   }
   svg << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">" << html_escape(x_label)
       << "</text>\n<text x=\"14\" y=\"" << (T + H - B) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 14 "
@@ -138,12 +161,174 @@ double extent_of(const ReportPipe& pipe) {
 const char* kStyle = R"(body{font-family:sans-serif;margin:2em;color:#222}
 table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}
 th{background:#eee}td.s{text-align:left}tr.bad td{background:#fde8e8}
-.ok{color:#1a7f37}.fail{color:#b42318}.t{font-weight:bold}
+.ok{color:#1a7f37}.fail{color:#b42318}.known{color:#1f4e8c}.t{font-weight:bold}
 svg{margin:4px;background:#fff}svg text{font-size:11px;font-family:sans-serif}
 .frame{fill:none;stroke:#999}.line{fill:none;stroke:#1f6feb;stroke-width:2}.dot{fill:#1f6feb}
 .pipe{stroke:#b87333;stroke-linecap:round;opacity:0.8}.sag{stroke:#d62728;stroke-width:1.5;stroke-dasharray:4 2}
 .approach{stroke:#2ca02c;stroke-width:2}.grasp{fill:#000}
+#view3d{border:1px solid #999;display:block}#view3d-controls{margin:6px 0}#frame{width:520px;vertical-align:middle}
 )";
+
+const char* shape_name(ReportSolid::Shape shape) {
+  switch (shape) {
+    case ReportSolid::Shape::box: return "box";
+    case ReportSolid::Shape::cylinder: return "cylinder";
+    case ReportSolid::Shape::sphere: return "sphere";
+  }
+  return "box";
+}
+
+// A JSON string of `text` (names come from input files), safe inside a <script> element.
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '<': out += "\\u003c"; break;
+      case '>': out += "\\u003e"; break;
+      case '&': out += "\\u0026"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default: out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string scene_json(const ReportScene& scene) {
+  std::ostringstream j;
+  j << "{\"frames\":[";
+  for (std::size_t f = 0; f < scene.frames.size(); ++f) j << (f ? "," : "") << json_string(scene.frames[f]);
+  j << "],\n\"solids\":[";
+  for (std::size_t k = 0; k < scene.solids.size(); ++k) {
+    const ReportSolid& solid = scene.solids[k];
+    j << (k ? ",\n" : "") << "{\"name\":" << json_string(solid.name) << ",\"group\":" << json_string(solid.group)
+      << ",\"shape\":\"" << shape_name(solid.shape) << "\",\"size\":[" << number(solid.size[0], "%.6g") << ','
+      << number(solid.size[1], "%.6g") << ',' << number(solid.size[2], "%.6g") << "],\"poses\":[";
+    for (std::size_t f = 0; f < solid.poses.size(); ++f) {
+      j << (f ? "," : "") << '[';
+      // + 0.0 writes −0 as 0.
+      for (std::size_t e = 0; e < 12; ++e) j << (e ? "," : "") << number(solid.poses[f][e] + 0.0, "%.6g");
+      j << ']';
+    }
+    j << "]}";
+  }
+  j << "]}";
+  return j.str();
+}
+
+// Builds the three.js scene from #scene-data, draws frame 0, and wires the slider, the play
+// button and the orbit controls. z is up, as in the cell.
+const char* kViewScript = R"(
+(function () {
+  var data = JSON.parse(document.getElementById('scene-data').textContent);
+  var canvas = document.getElementById('view3d');
+  var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true, preserveDrawingBuffer: true});
+  renderer.setClearColor(0xf4f6f8, 1);
+  var scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.55));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(3, -4, 6);
+  scene.add(sun);
+  var colours = {cell: 0x8c99a6, robot: 0xf0a030, gripper: 0x2f6db5, pipe: 0xb87333};
+  var meshes = [];
+  var box = new THREE.Box3();
+  data.solids.forEach(function (solid) {
+    var geometry;
+    if (solid.shape === 'box') geometry = new THREE.BoxGeometry(solid.size[0], solid.size[1], solid.size[2]);
+    else if (solid.shape === 'sphere') geometry = new THREE.SphereGeometry(solid.size[0], 20, 14);
+    else {
+      geometry = new THREE.CylinderGeometry(solid.size[0], solid.size[0], solid.size[1], 24);
+      geometry.rotateX(Math.PI / 2);  // three.js cylinders run along y, ours along z
+    }
+    var cell = solid.group === 'cell';
+    var material = new THREE.MeshLambertMaterial({color: colours[solid.group] || 0x888888,
+                                                  transparent: cell, opacity: cell ? 0.35 : 1.0});
+    var mesh = new THREE.Mesh(geometry, material);
+    mesh.name = solid.name;
+    mesh.matrixAutoUpdate = false;
+    mesh.userData.poses = solid.poses;
+    scene.add(mesh);
+    meshes.push(mesh);
+  });
+  function place(frame) {
+    meshes.forEach(function (mesh) {
+      var poses = mesh.userData.poses;
+      var p = poses[Math.min(frame, poses.length - 1)];
+      mesh.matrix.set(p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], 0, 0, 0, 1);
+      mesh.matrixWorldNeedsUpdate = true;
+    });
+  }
+  place(0);
+  scene.updateMatrixWorld(true);
+  // Framed on what moves: the container around it would leave the robot small.
+  meshes.forEach(function (mesh) { if (mesh.userData.poses.length > 1) box.expandByObject(mesh); });
+  if (box.isEmpty()) meshes.forEach(function (mesh) { box.expandByObject(mesh); });
+  var centre = box.getCenter(new THREE.Vector3());
+  var extent = Math.max(1.0, 1.6 * box.getSize(new THREE.Vector3()).length());
+  var camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, extent / 500, extent * 10);
+  camera.up.set(0, 0, 1);
+  camera.position.set(centre.x + 0.55 * extent, centre.y - 0.75 * extent, centre.z + 0.5 * extent);
+  var controls = new THREE.OrbitControls(camera, canvas);
+  controls.target.copy(centre);
+  controls.update();
+  var slider = document.getElementById('frame');
+  var label = document.getElementById('frame-label');
+  function show(frame) {
+    place(frame);
+    label.textContent = data.frames[frame] || '';
+    renderer.render(scene, camera);
+  }
+  controls.addEventListener('change', function () { renderer.render(scene, camera); });
+  slider.addEventListener('input', function () { show(Number(slider.value)); });
+  var timer = null;
+  document.getElementById('play').addEventListener('click', function () {
+    if (timer) { clearInterval(timer); timer = null; return; }
+    timer = setInterval(function () {
+      var next = (Number(slider.value) + 1) % Math.max(1, data.frames.length);
+      slider.value = String(next);
+      show(next);
+    }, 400);
+  });
+  show(0);
+  var gl = renderer.getContext();
+  var pixels = new Uint8Array(canvas.width * canvas.height * 4);
+  gl.readPixels(0, 0, canvas.width, canvas.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  var drawn = 0;
+  for (var i = 0; i < pixels.length; i += 4) {
+    if (pixels[i] !== 0xf4 || pixels[i + 1] !== 0xf6 || pixels[i + 2] !== 0xf8) ++drawn;
+  }
+  canvas.setAttribute('data-drawn-pixels', String(drawn));
+  var list = document.getElementById('scene-objects');
+  meshes.forEach(function (mesh) {
+    var item = document.createElement('li');
+    item.textContent = mesh.name;
+    list.appendChild(item);
+  });
+})();
+)";
+
+std::string view_3d(const ReportScene& scene) {
+  std::ostringstream h;
+  h << "<h2>3D view (world frame)</h2>\n";
+  if (scene.three_js.empty() || scene.orbit_controls_js.empty() || scene.solids.empty()) {
+    h << "<p id=\"view3d-unavailable\">No 3D view: "
+      << html_escape(scene.unavailable.empty() ? "nothing to show" : scene.unavailable) << ".</p>\n";
+    return h.str();
+  }
+  h << "<p>Grey: the cell; orange: the robot's collision primitives; blue: the gripper; copper: the pipe. Drag to "
+       "orbit, scroll to zoom; the slider steps through the job.</p>\n"
+    << "<canvas id=\"view3d\" width=\"900\" height=\"560\"></canvas>\n<div id=\"view3d-controls\">"
+    << "<button id=\"play\" type=\"button\">play / pause</button> <input id=\"frame\" type=\"range\" min=\"0\" "
+    << "max=\"" << (scene.frames.empty() ? 0 : scene.frames.size() - 1) << "\" step=\"1\" value=\"0\"> <span "
+    << "id=\"frame-label\"></span></div>\n<details><summary>objects in the view</summary><ul id=\"scene-objects\"></ul>"
+    << "</details>\n"
+    << "<script>\n" << scene.three_js << "\n</script>\n<script>\n" << scene.orbit_controls_js << "\n</script>\n"
+    << "<script type=\"application/json\" id=\"scene-data\">" << scene_json(scene) << "</script>\n"
+    << "<script>" << kViewScript << "</script>\n";
+  return h.str();
+}
 
 }  // namespace
 
@@ -160,8 +345,16 @@ double sag_scale(const ReportPipe& pipe) {
   return best;
 }
 
+// What the status says, and its colour: green only for what is certain.
+std::pair<std::string, std::string> status_text(const std::string& status) {
+  if (status == "certified_optimum") return {"certified optimum (the whole grid searched)", "ok"};
+  if (status == "best_found") return {"best found (feasible; not certified optimal)", "known"};
+  return {status, "fail"};
+}
+
 std::string render_report_html(const ReportData& d) {
-  const bool feasible = d.status == "optimal";
+  const bool feasible = d.status == "certified_optimum" || d.status == "best_found";
+  const auto [status_label, status_class] = status_text(d.status);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>pipegrasp report: " << html_escape(d.order_id) << "</title>\n<style>\n" << kStyle << "</style>\n</head>\n<body>\n"
@@ -171,10 +364,10 @@ std::string render_report_html(const ReportData& d) {
        "<path d=\"M0,0 L10,5 L0,10 z\" fill=\"#2ca02c\"/></marker></defs></svg>\n";
 
   h << "<h2>Summary</h2>\n<table id=\"summary\">\n"
-    << "<tr><th>status</th><td class=\"s " << (feasible ? "ok" : "fail") << "\">" << html_escape(d.status) << "</td></tr>\n"
+    << "<tr><th>status</th><td id=\"status\" class=\"s " << status_class << "\">" << html_escape(status_label) << "</td></tr>\n"
     << "<tr><th>robot</th><td class=\"s\">" << html_escape(d.robot) << "</td></tr>\n"
     << "<tr><th>grasp</th><td class=\"s\">" << html_escape(d.grasp_label) << "</td></tr>\n"
-    << "<tr><th>algorithm</th><td class=\"s\">" << html_escape(d.algorithm) << (d.certified ? " (certified optimum)" : "")
+    << "<tr><th>algorithm</th><td class=\"s\">" << html_escape(d.algorithm)
     << ", " << d.evaluations << " evaluations</td></tr>\n"
     << "<tr><th>constraint cost</th><td>" << d.constraint_cost << "</td></tr>\n"
     << "<tr><th>total cost</th><td>" << (d.total ? number(*d.total, "%.6f") : std::string("-")) << "</td></tr>\n";
@@ -186,11 +379,15 @@ std::string render_report_html(const ReportData& d) {
   }
   h << "<tr><th>approach / retreat (" << fixed(d.approach_distance_mm, 1) << " mm, "
     << (d.approach_checked ? "checked" : "not required") << ")</th><td class=\"s "
-    << (d.approach_status == "failed" ? "fail" : "ok") << "\">" << html_escape(d.approach_status)
+    << (d.approach_status == "failed" ? "fail" : d.approach_status == "ok" ? "ok" : "known") << "\">"
+    << html_escape(d.approach_status == "not_planned" ? "not planned" : d.approach_status)
     << (d.approach_failure.empty() ? "" : ": " + html_escape(d.approach_failure)) << "</td></tr>\n";
   if (!d.program_files.empty()) {
     h << "<tr><th>programs</th><td class=\"s\">";
-    for (std::size_t i = 0; i < d.program_files.size(); ++i) h << (i ? ", " : "") << html_escape(d.program_files[i]);
+    for (std::size_t i = 0; i < d.program_files.size(); ++i) {
+      const std::string name = html_escape(d.program_files[i]);
+      h << (i ? ", " : "") << "<a class=\"program\" href=\"" << name << "\">" << name << "</a>";
+    }
     h << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -200,11 +397,15 @@ std::string render_report_html(const ReportData& d) {
     if (!d.grasp_failure.empty()) h << "<li>" << html_escape(d.grasp_failure) << "</li>\n";
     for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
       const auto& w = d.waypoints[i];
+      const std::string where = " (pipe at " + mm_point(w.pipe_position_m) + ", roll/pitch/yaw " +
+                                fixed(w.pipe_rpy_deg[0], 1) + "/" + fixed(w.pipe_rpy_deg[1], 1) + "/" +
+                                fixed(w.pipe_rpy_deg[2], 1) + "&#176;; TCP at " + mm_point(w.tcp_position_m) + ", " +
+                                fixed(w.tcp_from_base_m * 1000.0, 0) + " mm from the robot's base)";
       if (w.status == "unreachable") {
-        h << "<li>waypoint " << i << ": unreachable (no IK solution within the joint limits)</li>\n";
+        h << "<li>waypoint " << i << ": unreachable (no IK solution within the joint limits)" << where << "</li>\n";
       } else if (w.status == "colliding") {
         h << "<li>waypoint " << i << ": every one of " << w.ik_solutions << " IK solutions collides, e.g. "
-          << html_escape(w.contact) << "</li>\n";
+          << html_escape(w.contact) << where << "</li>\n";
       }
     }
     for (const auto& cut : d.cut_segments) h << "<li>" << html_escape(cut) << "</li>\n";
@@ -222,7 +423,7 @@ std::string render_report_html(const ReportData& d) {
   std::size_t joint_columns = 0;
   for (const auto& w : d.waypoints) joint_columns = std::max(joint_columns, w.joints_rad ? w.joints_rad->size() : 0);
   if (joint_columns == 0) joint_columns = 6;
-  for (std::size_t j = 1; j <= joint_columns; ++j) h << "<th>q" << j << " (rad)</th>";
+  for (std::size_t j = 1; j <= joint_columns; ++j) h << "<th>q" << j << " (rad / &#176;)</th>";
   h << "</tr>\n";
   for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
     const auto& w = d.waypoints[i];
@@ -233,7 +434,8 @@ std::string render_report_html(const ReportData& d) {
       for (std::size_t k = 0; k < d.objectives.size() && k < w.objective_values.size(); ++k) {
         if (d.objectives[k].per_waypoint) h << "<td>" << number(w.objective_values[k], "%.6f") << "</td>";
       }
-      for (const double q : *w.joints_rad) h << "<td>" << number(q, "%.6f") << "</td>";
+      for (const double q : *w.joints_rad)
+        h << "<td>" << number(q, "%.6f") << " / " << number(q * 180.0 / 3.14159265358979323846, "%.3f") << "</td>";
     } else {
       for (std::size_t k = 0; k < tabled + joint_columns; ++k) h << "<td>-</td>";
     }
@@ -250,8 +452,9 @@ std::string render_report_html(const ReportData& d) {
       s.x.push_back(static_cast<double>(t.evaluations));
       s.y.push_back(any_feasible ? *t.total : t.constraint_cost);
     }
-    h << line_plot("plot-convergence", "Convergence: best cost against evaluations", "evaluations",
-                   any_feasible ? "best total cost" : "best constraint cost", s, true);
+    h << line_plot("plot-convergence", "Convergence: best cost against evaluations", "grasp evaluations (count)",
+                   any_feasible ? "best total cost (weighted sum, no unit)" : "best constraint cost (violations)", s,
+                   true, true);
   }
   if (feasible) {
     for (std::size_t k = 0; k < d.objectives.size(); ++k) {
@@ -264,7 +467,7 @@ std::string render_report_html(const ReportData& d) {
         s.y.push_back(d.waypoints[i].objective_values[k]);
       }
       std::string title = o.symbol + " " + o.title + " per waypoint";
-      h << line_plot("plot-" + o.key, title, "waypoint", o.unit, s, false);
+      h << line_plot("plot-" + o.key, title, "waypoint (index)", o.title + " (" + o.unit + ")", s, false, true);
     }
   }
   h << "</div>\n";
@@ -280,6 +483,7 @@ std::string render_report_html(const ReportData& d) {
   h << ".</p>\n<div id=\"views\">\n"
     << pipe_view(d.pipe, 0, 1, "Top", scale) << pipe_view(d.pipe, 0, 2, "Front", scale)
     << pipe_view(d.pipe, 1, 2, "Side", scale) << "</div>\n";
+  h << view_3d(d.scene);
   h << "<p>Generated by pipegrasp.</p>\n</body>\n</html>\n";
   return h.str();
 }

@@ -1,15 +1,19 @@
 #pragma once
-// The order report, OUT/<order id>/report.html: one self-contained HTML page (inline CSS and
-// SVG, no script, no external resource of any kind) that a browser renders offline.
+// The order report, OUT/<order id>/report.html: one self-contained HTML page (inline CSS, SVG
+// and scripts, no external resource of any kind) that a browser renders offline from file://.
 //
-// Contents: the grasp and cost summary; the approach/retreat status; for an infeasible order,
+// Contents: the grasp and cost summary (the status says what is known: a certified optimum, the
+// best grasp found, or infeasible; programs are linked); the approach/retreat status; for an infeasible order,
 // which waypoints failed and why (unreachable, the colliding pair, the cut segments, the failed
 // approach or retreat); a table per waypoint (status, IK solutions, deformation,
 // manipulability, joints); SVG plots of the best cost against the number of evaluations (when
 // the run has a trace), of the deformation and of the manipulability per waypoint (feasible
 // grasps); and the pipe in three orthographic views of the pipe frame (top x–y, front x–z,
 // side y–z) with the grasp point, the gripper's approach direction and the sagged shape,
-// exaggerated by a factor the page states.
+// exaggerated by a factor the page states; and a WebGL view (three.js) of the cell, the robot,
+// the gripper and the pipe playing the job frame by frame, with a slider and orbit controls.
+// Once drawn, the view lists its objects in #scene-objects and counts the drawn pixels of the
+// first frame in the canvas's data-drawn-pixels, so a headless browser can check it.
 //
 // The page is a pure function of ReportData: numbers are printed with a fixed format in the C
 // locale, no date, host or path is written, so the same data gives byte-identical pages. The
@@ -34,6 +38,10 @@ struct ReportWaypoint {
   std::optional<std::vector<double>> joints_rad;
   /// For feasible grasps, each objective's value here, parallel to ReportData::objectives.
   std::vector<double> objective_values;
+  /// Where the waypoint is: the pipe frame's origin and roll, pitch, yaw (deg) in the world,
+  /// and the TCP the grasp puts there (world, m), with its distance from the robot's base.
+  Vec3 pipe_position_m{}, pipe_rpy_deg{}, tcp_position_m{};
+  double tcp_from_base_m = 0;
 };
 
 /// One objective of the cost, as the report names it.
@@ -72,10 +80,32 @@ struct ReportPipe {
   int shape_waypoint = -1;  ///< the waypoint whose gravity direction the shape shows
 };
 
+/// One solid of the 3D view, in the world frame (m).
+struct ReportSolid {
+  enum class Shape { box, cylinder, sphere };
+  std::string name;
+  std::string group;  ///< "cell", "robot", "gripper" or "pipe": its colour and legend
+  Shape shape = Shape::box;
+  Vec3 size{};        ///< box: edge lengths; cylinder: radius, length (along its z); sphere: radius
+  /// World poses, 3 × 4 row-major [R | p]: one for a solid that stands still, else one per frame.
+  std::vector<std::array<double, 12>> poses;
+};
+
+/// The 3D view: the cell, the robot's and the gripper's collision primitives and the pipe at
+/// every frame of the motion (home, pre-grasp, approach, grasp, path, release, retreat, home).
+struct ReportScene {
+  std::vector<std::string> frames;  ///< one label per frame, e.g. "3: grasp"
+  std::vector<ReportSolid> solids;
+  /// three.js and its OrbitControls (Debian's libjs-three), inlined so that the page works
+  /// offline from file://; without them the page says the view is unavailable.
+  std::string three_js, orbit_controls_js;
+  std::string unavailable;  ///< why there is no view (empty when there is one)
+};
+
 struct ReportData {
   std::string order_id;
   std::string robot;       ///< robot name
-  std::string status;      ///< "optimal" | "infeasible"
+  std::string status;      ///< "certified_optimum" | "best_found" | "infeasible"
   std::string algorithm;
   bool certified = false;
   std::string grasp_label;
@@ -93,6 +123,7 @@ struct ReportData {
   std::vector<ReportTracePoint> trace;
   ReportPipe pipe;
   std::vector<std::string> program_files;  ///< files written next to the report, by name
+  ReportScene scene;
 };
 
 /// The exaggeration factor of the sagged shape: the largest of 1, 2, 5 × 10^k (k ≥ 0) that

@@ -74,13 +74,14 @@ TEST_F(Run, ExhaustiveCertifiesTheBestOfTheGrid) {
   ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --out x --survey"), 0) << read_file(work_ / "stderr.txt");
   const nlohmann::json x = result("x");
   EXPECT_TRUE(x["certified"].get<bool>());
-  EXPECT_EQ(x["status"], "optimal");
+  EXPECT_EQ(x["status"], "certified_optimum");
   const double optimum = x["cost"]["total"].get<double>();
   // No metaheuristic run may beat it, and `evaluate` reproduces it.
   for (const char* algo : {"bees", "ga", "pso"}) {
     ASSERT_EQ(pipegrasp(std::string("run jobs/coarse.yaml --algo ") + algo + " --out " + algo), 0);
     const nlohmann::json r = result(algo);
-    if (r["status"] == "optimal") {
+    EXPECT_NE(r["status"], "certified_optimum") << algo;  // a metaheuristic certifies nothing
+    if (r["status"] == "best_found") {
       EXPECT_GE(r["cost"]["total"].get<double>(), optimum) << algo;
     }
   }

@@ -9,36 +9,42 @@ header:
   frame_id: ""
 joint_names: ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
 points:
-  # move 0: pre_grasp
-  - positions: [0.312345679, -0.623456789, 0.684567890, -0.645678901, 0.856789012, -0.867890123]
+  # move 0: home
+  - positions: [0.200000000, -0.700000000, 0.800000000, -0.500000000, 0.900000000, -0.600000000]
     time_from_start: {secs: 0, nsecs: 0}
-  # move 1: approach
+  # move 1: pre_grasp
+  - positions: [0.312345679, -0.623456789, 0.684567890, -0.645678901, 0.856789012, -0.867890123]
+    time_from_start: {secs: 0, nsecs: 592000000}
+  # move 2: approach
   - positions: [0.312345679, -0.523456789, 0.609567890, -0.645678901, 0.806789012, -0.867890123]
-    time_from_start: {secs: 0, nsecs: 438000000}
-  # move 2: grasp
+    time_from_start: {secs: 1, nsecs: 30000000}
+  # move 3: grasp
   - positions: [0.312345679, -0.423456789, 0.534567890, -0.645678901, 0.756789012, -0.867890123]
-    time_from_start: {secs: 0, nsecs: 876000000}
-  # move 2: grasp, holding while the gripper closes
+    time_from_start: {secs: 1, nsecs: 468000000}
+  # move 3: grasp, holding while the gripper closes
   - positions: [0.312345679, -0.423456789, 0.534567890, -0.645678901, 0.756789012, -0.867890123]
-    time_from_start: {secs: 1, nsecs: 376000000}
-  # move 3: carry
-  - positions: [0.363580247, -0.455802468, 0.578024679, -0.581111010, 0.701110100, -0.791101000]
-    time_from_start: {secs: 1, nsecs: 689000000}
+    time_from_start: {secs: 1, nsecs: 968000000}
   # move 4: carry
-  - positions: [0.414814815, -0.488148147, 0.621481468, -0.516543119, 0.645431188, -0.714311877]
-    time_from_start: {secs: 2, nsecs: 2000000}
+  - positions: [0.363580247, -0.455802468, 0.578024679, -0.581111010, 0.701110100, -0.791101000]
+    time_from_start: {secs: 2, nsecs: 281000000}
   # move 5: carry
+  - positions: [0.414814815, -0.488148147, 0.621481468, -0.516543119, 0.645431188, -0.714311877]
+    time_from_start: {secs: 2, nsecs: 594000000}
+  # move 6: carry
   - positions: [0.466049383, -0.520493826, 0.664938257, -0.451975228, 0.589752275, -0.637522753]
-    time_from_start: {secs: 2, nsecs: 315000000}
-  # move 6: release
+    time_from_start: {secs: 2, nsecs: 907000000}
+  # move 7: release
   - positions: [0.517283950, -0.552839505, 0.708395047, -0.387407336, 0.534073363, -0.560733630]
-    time_from_start: {secs: 2, nsecs: 628000000}
-  # move 6: release, holding while the gripper opens
+    time_from_start: {secs: 3, nsecs: 220000000}
+  # move 7: release, holding while the gripper opens
   - positions: [0.517283950, -0.552839505, 0.708395047, -0.387407336, 0.534073363, -0.560733630]
-    time_from_start: {secs: 3, nsecs: 128000000}
-  # move 7: retreat
-  - positions: [0.517283950, -0.652839505, 0.778395047, -0.387407336, 0.534073363, -0.560733630]
-    time_from_start: {secs: 3, nsecs: 566000000}
+    time_from_start: {secs: 3, nsecs: 720000000}
   # move 8: retreat
+  - positions: [0.517283950, -0.652839505, 0.778395047, -0.387407336, 0.534073363, -0.560733630]
+    time_from_start: {secs: 4, nsecs: 158000000}
+  # move 9: retreat
   - positions: [0.217283950, -0.802839505, 0.908395047, 0.000000000, 0.534073363, 0.000000000]
-    time_from_start: {secs: 4, nsecs: 530000000}
+    time_from_start: {secs: 5, nsecs: 122000000}
+  # move 10: home
+  - positions: [0.200000000, -0.700000000, 0.800000000, -0.500000000, 0.900000000, -0.600000000]
+    time_from_start: {secs: 6, nsecs: 136000000}
