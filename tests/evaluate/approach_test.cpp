@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 namespace pipegrasp::evaluate {
 namespace {
@@ -109,6 +110,52 @@ TEST(Approach, ObstacleAboveTheGraspBlocksTheApproachAndIsReported) {
     }
   }
   EXPECT_GT(blocked, 0) << "no constructed case: " << tried << " placements tried";
+}
+
+TEST(Approach, HomeMovesAreCheckedForTheJobNotForTheSearch) {
+  // A home pose away from the job (joint 1 turned by 60° from the pre-grasp) with a small sphere
+  // at its TCP: the move from home fails with the sphere named, the grasp stays feasible (the
+  // home moves do not count in the search), and without the sphere both home moves pass.
+  const std::string approach = "approach: {distance_mm: 100}\n";
+  const ApproachScenario free("", approach, "home-free");
+  EvaluationWorkspace workspace(free.problem());
+  int blocked = 0;
+  for (std::uint64_t index = 0; index < free.problem().grid().size() && blocked < 1; index += 5) {
+    const frame::GridGrasp g = free.problem().grid().at(index);
+    GraspReport report;
+    if (!evaluate(free.problem(), workspace, g, {}, &report).score.feasible()) continue;
+    ApproachRequest request = approach_request(free.problem(), g, report.waypoints.front().joints,
+                                               report.waypoints.back().joints);
+    kinematics::Joints home = report.approach.approach.q.front();
+    home[0] += 60.0 * M_PI / 180.0;
+    if (!free.robot().within_limits(home)) continue;
+    request.home = home;
+    collision::CollisionWorkspace c0(free.problem().collision_model());
+    auto ik = std::make_unique<kinematics::IkSolutions>();
+    const ApproachRetreat clear = plan_approach_retreat(free.problem().collision_model(), c0, *ik, request);
+    ASSERT_TRUE(clear.from_home && clear.to_home);
+    if (!clear.job_ok()) continue;  // the swing itself meets the cell: try another grasp
+    EXPECT_EQ(clear.from_home->q.front(), home);
+    EXPECT_EQ(clear.from_home->q.back(), clear.approach.q.front());
+    EXPECT_EQ(clear.to_home->q.front(), clear.retreat.q.back());
+
+    const Eigen::Vector3d at = free.robot().tcp_pose(home).translation() * 1000.0;
+    const std::string obstacle = "  - {name: blocker, sphere: {radius_mm: 5}, pose: {position_mm: [" +
+                                 std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
+                                 std::to_string(at.z()) + "], rpy_deg: [0, 0, 0]}}\n";
+    const ApproachScenario blocking(obstacle, approach, "home-blocked" + std::to_string(index));
+    EvaluationWorkspace w1(blocking.problem());
+    GraspReport r1;
+    if (!evaluate(blocking.problem(), w1, g, {}, &r1).score.feasible()) continue;  // the sphere is in the job's way
+    collision::CollisionWorkspace c1(blocking.problem().collision_model());
+    const ApproachRetreat blocked_home = plan_approach_retreat(blocking.problem().collision_model(), c1, *ik, request);
+    EXPECT_TRUE(blocked_home.ok());  // the search's answer
+    ASSERT_FALSE(blocked_home.job_ok());
+    EXPECT_EQ(blocked_home.job_failure().rfind("the home pose: ", 0), 0u) << blocked_home.job_failure();
+    EXPECT_NE(blocked_home.job_failure().find("blocker"), std::string::npos) << blocked_home.job_failure();
+    ++blocked;
+  }
+  EXPECT_EQ(blocked, 1) << "no constructed case";
 }
 
 TEST(Approach, ZeroDistanceIsTheGraspItself) {

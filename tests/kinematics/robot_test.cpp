@@ -36,6 +36,12 @@ TEST(kinematics, ShippedRobotsLoad) {
   EXPECT_NEAR(abb.gripper_collision()[1].pose.translation().y(), 0.0175, 1e-15);
   EXPECT_EQ(abb.controller().vendor, ControllerConvention::Vendor::abb);
   EXPECT_EQ(abb.controller().gripper_output, 1);
+  EXPECT_EQ(abb.controller().gripper_signal, "doGripper1");
+  EXPECT_EQ(abb.gripper_load().mass_kg, 1.5);
+  EXPECT_NEAR(abb.gripper_load().cog_flange_m.z(), 0.055, 1e-15);
+  ASSERT_TRUE(abb.home().has_value());
+  EXPECT_NEAR((*abb.home())[1], -kPi / 3, 1e-15);
+  EXPECT_TRUE(abb.within_limits(*abb.home()));
   // Hanging from the rail: the base z axis points down in the world.
   EXPECT_NEAR(abb.world_T_base().linear()(2, 2), -1.0, 1e-15);
   EXPECT_NEAR(abb.flange_T_tcp().translation().z(), 0.165, 1e-15);
@@ -44,6 +50,7 @@ TEST(kinematics, ShippedRobotsLoad) {
   EXPECT_EQ(model_signs(kuka.analytic_model())[0], -1.0);
   EXPECT_NEAR(model_offsets(kuka.analytic_model())[1], -kPi / 2, 1e-15);
   EXPECT_EQ(kuka.controller().vendor, ControllerConvention::Vendor::kuka);
+  EXPECT_EQ(kuka.controller().gripper_signal, "doGripper1");  // the default: doGripper<gripper_output>
 
   const Robot& ur = shipped("ur10e");
   EXPECT_TRUE(std::holds_alternative<UrModel>(ur.analytic_model()));
