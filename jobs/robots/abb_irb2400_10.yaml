@@ -9,7 +9,7 @@ mounting:
   position_mm: [0, 0, 0]
   rpy_deg: [180, 0, 0]
 # Home: the arm folded up under the rail, the gripper pointing down, clear of the fixture table.
-home_deg: [0, -60, -20, 0, 80, 0]
+home_deg: [0, -80, 0, 0, 80, 0]
 flange_to_tcp:
   # Midway between the closed fingertips: z is the approach, y the direction the fingers close.
   position_mm: [0, 0, 165]

@@ -40,7 +40,7 @@ TEST(kinematics, ShippedRobotsLoad) {
   EXPECT_EQ(abb.gripper_load().mass_kg, 1.5);
   EXPECT_NEAR(abb.gripper_load().cog_flange_m.z(), 0.055, 1e-15);
   ASSERT_TRUE(abb.home().has_value());
-  EXPECT_NEAR((*abb.home())[1], -kPi / 3, 1e-15);
+  EXPECT_NEAR((*abb.home())[1], -80 * kPi / 180, 1e-15);
   EXPECT_TRUE(abb.within_limits(*abb.home()));
   // Hanging from the rail: the base z axis points down in the world.
   EXPECT_NEAR(abb.world_T_base().linear()(2, 2), -1.0, 1e-15);
