@@ -67,6 +67,7 @@
 
 #include "export/exported_file.hpp"
 #include "export/motion.hpp"
+#include "export/program_info.hpp"
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::exporter {
@@ -107,17 +108,6 @@ bool robot_runs(const kinematics::Robot& robot, const ExportFormat& format) noex
 /// format's vendor's and its gripper output is one the controller has. What export_program()
 /// checks of the robot before it writes anything, for callers that check an order up front.
 void check_robot_runs(const kinematics::Robot& robot, const ExportFormat& format);
-
-/// What a program carries besides its motion: where it comes from and the load it lifts.
-struct ProgramInfo {
-  /// The order the program belongs to: it names the program (program_name_for) and its header.
-  std::string order_id;
-  std::string pipegrasp_version;  ///< e.g. "0.1.0"
-  std::string input_hash;         ///< the digest of the order's inputs (result.json input_hash)
-  /// The pipe held from grasp to release: its mass and centre of gravity in the TCP frame.
-  double payload_mass_kg = 0;
-  Eigen::Vector3d payload_cog_tcp_m = Eigen::Vector3d::Zero();
-};
 
 /// The program for `motion` on `robot` in `format`, named program_name_for(format,
 /// info.order_id). Throws ExportError, with a message naming the cause, when: the format is

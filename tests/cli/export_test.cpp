@@ -107,7 +107,9 @@ TEST_F(Export, RunWritesTheOrdersFormatsAndTheReport) {
   const std::string report = read_file(dir / "report.html");
   EXPECT_NE(report.find("id=\"plot-convergence\""), std::string::npos);
   EXPECT_NE(report.find("id=\"plot-deformation\""), std::string::npos);
-  EXPECT_EQ(report.find("http"), std::string::npos);
+  // Self-contained: scripts and styles inline (three.js's own strings name URLs, none is loaded).
+  EXPECT_EQ(report.find("src="), std::string::npos);
+  EXPECT_EQ(report.find("<link"), std::string::npos);
   EXPECT_NE(report.find("<a class=\"program\" href=\"" + rapid + ".mod\">"), std::string::npos);
   if (fs::exists("/usr/share/javascript/three/three.min.js")) {
     EXPECT_NE(report.find("<canvas id=\"view3d\""), std::string::npos);

@@ -6,7 +6,7 @@
 
 #include "export/exported_file.hpp"
 #include "export/motion.hpp"
-#include "export/program.hpp"
+#include "export/program_info.hpp"
 #include "kinematics/robot.hpp"
 
 namespace pipegrasp::exporter::detail {
