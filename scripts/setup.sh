@@ -15,6 +15,9 @@ packages=(
   strace clang libclang-rt-14-dev
   # The Slurm test's one-node cluster (scripts/slurm-local.sh).
   slurm-wlm munge
+  # report.html's 3D view inlines three.js and its OrbitControls; the report test renders it in
+  # headless Chromium.
+  libjs-three chromium
 )
 
 missing=()

@@ -86,6 +86,14 @@ class Robot {
   const std::optional<std::vector<DisabledPair>>& self_collision_disabled() const noexcept {
     return self_collision_disabled_;
   }
+  /// The home pose (robot file's home_deg), within the joint limits, when the file gives one.
+  const std::optional<Joints>& home() const noexcept { return home_; }
+  /// The gripper's mass and centre of gravity, for the controllers' tool load data.
+  struct GripperLoad {
+    double mass_kg = 0;
+    Eigen::Vector3d cog_flange_m = Eigen::Vector3d::Zero();  ///< in the tip link (flange) frame
+  };
+  const GripperLoad& gripper_load() const noexcept { return gripper_load_; }
 
   const Eigen::Isometry3d& world_T_mount() const noexcept { return world_T_mount_; }
   const Eigen::Isometry3d& mounting() const noexcept { return mounting_; }  ///< mount_T_base
@@ -148,6 +156,8 @@ class Robot {
   std::vector<CollisionPrimitive> gripper_;
   std::optional<PipeRange> gripper_range_;
   std::optional<std::vector<DisabledPair>> self_collision_disabled_;
+  GripperLoad gripper_load_;
+  std::optional<Joints> home_;
   Eigen::Isometry3d world_T_mount_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d mounting_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_base_ = Eigen::Isometry3d::Identity();
