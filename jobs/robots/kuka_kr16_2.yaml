@@ -8,8 +8,8 @@ mounting:
   # Upside down under the cell's robot mount plate (the KR 16-2 is rated for ceiling mounting).
   position_mm: [0, 0, 0]
   rpy_deg: [180, 0, 0]
-# Home: the arm folded up under the rail, clear of the fixture table.
-home_deg: [0, -90, 90, 0, 60, 0]
+# Home: turned 45 deg towards the stations, the arm bent up under the rail, the wrist straight.
+home_deg: [45, -70, -100, 0, -80, 0]
 flange_to_tcp:
   # Midway between the closed fingertips: z is the approach, y the direction the fingers close.
   position_mm: [0, 0, 165]

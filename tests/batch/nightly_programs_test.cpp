@@ -131,7 +131,9 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
           EXPECT_NEAR(q, reference.moves[k].angles[j], tolerance) << "move " << k << " joint " << j;
         }
       }
-      if (vendor) {
+      if (format == "rapid") {
+        EXPECT_EQ(program.signal, robot.controller().gripper_signal);
+      } else if (vendor) {
         EXPECT_EQ(program.gripper_output, robot.controller().gripper_output);
       }
     }

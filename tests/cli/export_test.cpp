@@ -2,6 +2,8 @@
 // a coarse copy of the paper's Pipe1 order (default robot: the ABB IRB 2400-10).
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -108,7 +110,7 @@ TEST_F(Export, RunWritesTheOrdersFormatsAndTheReport) {
   EXPECT_NE(report.find("id=\"plot-convergence\""), std::string::npos);
   EXPECT_NE(report.find("id=\"plot-deformation\""), std::string::npos);
   // Self-contained: scripts and styles inline (three.js's own strings name URLs, none is loaded).
-  EXPECT_EQ(report.find("src="), std::string::npos);
+  EXPECT_FALSE(std::regex_search(report, std::regex(R"(<(script|img|iframe)[^>]*\ssrc=)")));
   EXPECT_EQ(report.find("<link"), std::string::npos);
   EXPECT_NE(report.find("<a class=\"program\" href=\"" + rapid + ".mod\">"), std::string::npos);
   if (fs::exists("/usr/share/javascript/three/three.min.js")) {
