@@ -32,18 +32,7 @@ void write(const fs::path& path, const std::string& text) {
 using pipegrasp::batch_test::read_file;
 using pipegrasp::batch_test::replace_once;
 
-// Drops the fields that may differ between equivalent runs: timings and how much came from the
-// cache or an earlier run.
-json without_volatile(json doc) {
-  if (doc.is_object()) {
-    for (const char* key : {"seconds", "cache_hits", "bounded", "skipped"}) doc.erase(key);
-    if (doc.contains("counts")) doc["counts"].erase("skipped");
-    for (auto& [key, value] : doc.items()) value = without_volatile(value);
-  } else if (doc.is_array()) {
-    for (auto& value : doc) value = without_volatile(value);
-  }
-  return doc;
-}
+using pipegrasp::batch_test::without_volatile;
 
 class Batch : public ::testing::Test {
  protected:

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/cli_support.hpp"
 
 namespace pipegrasp::batch_test {
@@ -32,6 +34,19 @@ inline std::string coarse_jobs(const fs::path& jobs) {
   replace_once(order, "optimiser: {algorithm: bees, strategy: str3, seed: 1}",
                "optimiser: {algorithm: bees, strategy: str3, seed: 1, max_iterations: 3}");
   return order;
+}
+
+// Drops the fields that may differ between equivalent runs: timings and how much came from the
+// cache or an earlier run.
+inline nlohmann::json without_volatile(nlohmann::json doc) {
+  if (doc.is_object()) {
+    for (const char* key : {"seconds", "cache_hits", "bounded", "skipped"}) doc.erase(key);
+    if (doc.contains("counts")) doc["counts"].erase("skipped");
+    for (auto& [key, value] : doc.items()) value = without_volatile(value);
+  } else if (doc.is_array()) {
+    for (auto& value : doc) value = without_volatile(value);
+  }
+  return doc;
 }
 
 }  // namespace pipegrasp::batch_test

@@ -52,16 +52,7 @@ std::vector<std::string> temporaries_below(const fs::path& dir) {
   return found;
 }
 
-json without_volatile(json doc) {
-  if (doc.is_object()) {
-    for (const char* key : {"seconds", "cache_hits", "bounded", "skipped"}) doc.erase(key);
-    if (doc.contains("counts")) doc["counts"].erase("skipped");
-    for (auto& [key, value] : doc.items()) value = without_volatile(value);
-  } else if (doc.is_array()) {
-    for (auto& value : doc) value = without_volatile(value);
-  }
-  return doc;
-}
+using pipegrasp::batch_test::without_volatile;
 
 class Faults : public ::testing::Test {
  protected:

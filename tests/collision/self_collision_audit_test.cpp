@@ -24,18 +24,22 @@ std::vector<fs::path> shipped_robot_files() {
   return files;
 }
 
-class SelfCollisionAudit : public ::testing::TestWithParam<fs::path> {};
-
-TEST_P(SelfCollisionAudit, MostOfTheJointSpaceIsFreeAndEveryDisabledPairHasAReason) {
-  TempDir dir("-" + GetParam().stem().string());
-  // A cell with nothing near the robot: only the robot's own bodies can meet.
-  const Cell cell = Cell::load(dir.write("empty.yaml", R"(id: empty
+// A cell with nothing near the robot: only the robot's own bodies can meet.
+Cell empty_cell(const TempDir& dir) {
+  return Cell::load(dir.write("empty.yaml", R"(id: empty
 robot_mount: {position_mm: [0, 0, 0], rpy_deg: [0, 0, 0]}
 fixture: [far_marker]
 obstacles:
   - {name: far_marker, sphere: {radius_mm: 10}, pose: {position_mm: [100000, 0, 0], rpy_deg: [0, 0, 0]}}
 )"),
-                               dir.path());
+                    dir.path());
+}
+
+class SelfCollisionAudit : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(SelfCollisionAudit, MostOfTheJointSpaceIsFreeAndEveryDisabledPairHasAReason) {
+  TempDir dir("-" + GetParam().stem().string());
+  const Cell cell = empty_cell(dir);
   kinematics::RobotLoadOptions options;
   options.allowed_root = source_jobs();
   const kinematics::Robot robot = kinematics::Robot::load(GetParam(), options);
@@ -95,13 +99,7 @@ INSTANTIATE_TEST_SUITE_P(ShippedRobots, SelfCollisionAudit, ::testing::ValuesIn(
 // whole rule: a pair it leaves out is checked, adjacent or not.
 TEST(SelfCollisionList, IsTheWholeRuleAndTheAbbsEqualsTheEarlierDefault) {
   TempDir dir("-list");
-  const Cell cell = Cell::load(dir.write("empty.yaml", R"(id: empty
-robot_mount: {position_mm: [0, 0, 0], rpy_deg: [0, 0, 0]}
-fixture: [far_marker]
-obstacles:
-  - {name: far_marker, sphere: {radius_mm: 10}, pose: {position_mm: [100000, 0, 0], rpy_deg: [0, 0, 0]}}
-)"),
-                               dir.path());
+  const Cell cell = empty_cell(dir);
   const fs::path shipped = source_jobs() / "robots" / "abb_irb2400_10.yaml";
   std::ifstream in(shipped);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
