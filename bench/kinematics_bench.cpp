@@ -68,7 +68,9 @@ void ik_all_solutions(benchmark::State& state, const std::string& name) {
 }
 
 void BM_IkAllSolutions(benchmark::State& state, const std::string& name) {
-  ik_all_solutions<solve_ik>(state, name);
+  ik_all_solutions<[](const Robot& robot, const Eigen::Isometry3d& pose, IkSolutions& out) {
+    solve_ik(robot, pose, out);
+  }>(state, name);
 }
 void BM_IkAllSolutionsBefore(benchmark::State& state, const std::string& name) {
   ik_all_solutions<pipegrasp::reference::solve_ik_before>(state, name);

@@ -166,6 +166,28 @@ properties:
     properties:
       distance_mm: {description: "pre-grasp retraction along the approach axis", type: number, minimum: 0, maximum: 2000, default: 100}
       checked: {type: boolean, default: true}
+  carriage:
+    description: >-
+      How the rail's carriage moves during the job, for a cell with a rail (cell.schema.yaml's
+      rail). Locked: it stands at locked_mm from grasp to home, a static obstacle there. Free:
+      each waypoint's carriage position is chosen together with the arm's configuration, from
+      the positions step_mm apart along the travel (multiples of step_mm, 0 among them).
+    type: object
+    additionalProperties: false
+    default: {locked_mm: 0}
+    properties:
+      locked_mm: {type: number, minimum: -100000, maximum: 100000}
+      free:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          step_mm: {description: "spacing of the carriage positions searched", type: number, minimum: 5, maximum: 10000, default: 100}
+          metres_per_radian: {description: "carriage travel that counts as one radian of joint motion in O1", type: number, exclusiveMinimum: 0, maximum: 100, default: 1}
+          max_step_mm: {description: "the largest carriage motion between the states checked along a segment", type: number, exclusiveMinimum: 0, maximum: 1000, default: 10}
+    oneOf:
+      - {description: "locked", required: [locked_mm]}
+      - {description: "free", required: [free]}
   export:
     type: array
     maxItems: 16

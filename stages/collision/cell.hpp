@@ -7,6 +7,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,21 @@ struct Obstacle {
   std::filesystem::path mesh_file;                     ///< canonical (mesh)
   std::size_t triangle_count = 0;                      ///< mesh
   std::shared_ptr<const fcl::CollisionGeometry<double>> geometry;
+};
+
+/// A linear external axis the robot's mounting plate travels on (cell file `rail`): at carriage
+/// position s (m) the plate stands at Translation(direction · s) · robot_mount().
+struct Rail {
+  std::string name = "rail";     ///< the axis' joint name (ROS)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< unit, world
+  double lower_m = 0, upper_m = 0;  ///< travel; lower_m ≤ 0 ≤ upper_m, lower_m < upper_m
+  double max_speed_m_s = 0;
+  double max_acceleration_m_s2 = 0;
+  /// The carriage's collision shapes, world poses with the carriage at position 0 (no meshes).
+  std::vector<Obstacle> carriage;
+  SourceLocation location;  ///< of `rail` in the cell file
+  /// Translation(direction · position_m) as an isometry.
+  Eigen::Isometry3d offset(double position_m) const;
 };
 
 class Cell {
@@ -64,6 +80,12 @@ class Cell {
     return allowed_pair_origins_;
   }
   int obstacle_index(const std::string& name) const;
+  /// The rail the robot's mount travels on, when the cell has one.
+  const std::optional<Rail>& rail() const noexcept { return rail_; }
+  /// The cell with its rail's carriage standing at `position_m`: the carriage shapes become
+  /// obstacles there (after the others, in the file's order) and robot_mount() moves with it.
+  /// Expects rail().
+  Cell with_carriage_locked_at(double position_m) const;
 
  private:
   std::string id_;
@@ -74,6 +96,7 @@ class Cell {
   SourceLocation robot_mount_location_;
   std::vector<std::pair<std::string, std::string>> allowed_pairs_;
   std::vector<std::array<frame::Origin, 2>> allowed_pair_origins_;
+  std::optional<Rail> rail_;
 };
 
 }  // namespace pipegrasp::collision

@@ -37,6 +37,9 @@ struct BodyShape {
 struct CollisionModel::Impl {
   kinematics::Robot robot;
   std::size_t joint_count = 0;  ///< robot.joint_count()
+  /// The arm's joints, whose axes the sweep's lever arms are about (joint_count without a rail).
+  std::size_t revolute_count = 0;
+  bool on_rail = false;  ///< joint kArmJoints is the carriage, which translates every body
   Cell cell;
   CollisionSettings settings;
   std::vector<Body> bodies;
@@ -99,7 +102,12 @@ struct CollisionModel::Impl {
   bool use_tree = false;
 
   Impl(const kinematics::Robot& r, const Cell& c, const CollisionSettings& s)
-      : robot(r), joint_count(r.joint_count()), cell(c), settings(s) {}
+      : robot(r),
+        joint_count(r.joint_count()),
+        revolute_count(std::min(r.joint_count(), kinematics::kArmJoints)),
+        on_rail(r.rail().has_value()),
+        cell(c),
+        settings(s) {}
   bool obstacle_pair_allowed(int body, int obstacle) const {
     return obstacle_allowed[static_cast<std::size_t>(body) * cell.obstacles().size() +
                             static_cast<std::size_t>(obstacle)] != 0;
@@ -207,6 +215,23 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
     for (const auto& primitive : links[l].collision) {
       impl->bodies.push_back({links[l].name, links[l].name, BodyKind::link, static_cast<int>(l),
                               links[l].joint, -1, false});
+      impl->shapes.push_back(shape_of(primitive, d));
+    }
+  }
+  if (robot.rail() && cell.rail()) {
+    // The carriage rides with the base link: its shapes in the base frame at position 0.
+    const Eigen::Isometry3d base_T_world = robot.world_T_base().inverse(Eigen::Isometry);
+    for (const Obstacle& part : cell.rail()->carriage) {
+      kinematics::CollisionPrimitive primitive;
+      primitive.name = part.name;
+      primitive.shape = part.shape == Obstacle::Shape::box        ? kinematics::CollisionPrimitive::Shape::box
+                        : part.shape == Obstacle::Shape::cylinder ? kinematics::CollisionPrimitive::Shape::cylinder
+                                                                  : kinematics::CollisionPrimitive::Shape::sphere;
+      primitive.box_size = part.box_size;
+      primitive.radius = part.radius;
+      primitive.length = part.length;
+      primitive.pose = base_T_world * part.world_pose;
+      impl->bodies.push_back({part.name, part.name, BodyKind::link, 0, links.front().joint, -1, false});
       impl->shapes.push_back(shape_of(primitive, d));
     }
   }
@@ -362,6 +387,10 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
       const Eigen::Vector3d centre = poses[static_cast<std::size_t>(body.link)] * shape.local * shape.inflated->aabb_center;
       impl->lever_m[b] = impl->levers(body.joint, centre, shape.inflated->aabb_radius);
     }
+    // The carriage moves every point of every body by exactly its own travel.
+    if (impl->on_rail) {
+      for (auto& lever : impl->lever_m) lever[kinematics::kArmJoints] = 1.0;
+    }
   }
   impl_ = std::move(impl);
 }
@@ -499,7 +528,7 @@ struct CollisionWorkspace::State {
       near_ready[b] = 1;
       if (!axes_ready) {
         axes_ready = true;
-        for (std::size_t j = 0; j < model->joint_count; ++j) {
+        for (std::size_t j = 0; j < model->revolute_count; ++j) {
           const Eigen::Isometry3d& frame = link_poses[static_cast<std::size_t>(model->axis_link[j])];
           axis_origin[j] = frame.translation();
           axis_world[j] = frame.linear() * model->axis_local[j];
@@ -514,7 +543,9 @@ struct CollisionWorkspace::State {
       for (int j = n - 1; j >= 0; --j) {
         const auto uj = static_cast<std::size_t>(j);
         double lever = 0;
-        if (j <= own) {
+        if (uj >= model->revolute_count) {
+          lever = 1.0;  // the carriage translates the body
+        } else if (j <= own) {
           const Eigen::Vector3d r = centre - axis_origin[uj];
           lever = (r - r.dot(axis_world[uj]) * axis_world[uj]).norm() + shape.inflated->aabb_radius;
         }
@@ -712,6 +743,7 @@ void CollisionWorkspace::attach_pipe(const Eigen::Isometry3d& tcp_T_pipe, int gr
     const BodyShape& shape = m.shapes[b];
     s.lever_m[b] = m.levers(m.bodies[b].joint, world_T_pipe * shape.local * shape.inflated->aabb_center,
                             shape.inflated->aabb_radius);
+    if (m.on_rail) s.lever_m[b][kinematics::kArmJoints] = 1.0;
   }
 }
 
@@ -723,6 +755,7 @@ void CollisionWorkspace::detach_pipe() {
 
 std::optional<Contact> CollisionWorkspace::fixed_body_contact() {
   State& s = *state_;
+  if (s.model->on_rail) return std::nullopt;
   detach_pipe();
   s.place(s.model->robot.zero_configuration());
   Contact contact;
@@ -746,6 +779,12 @@ bool CollisionWorkspace::segment_free(const kinematics::Joints& q0, const kinema
   for (std::size_t j = 0; j < joints; ++j) {
     step[j] = q1[j] - q0[j];
     largest = std::max(largest, std::fabs(step[j]));
+  }
+  if (m.on_rail) {  // the carriage's travel in joint steps of its own resolution
+    largest = 0;
+    for (std::size_t j = 0; j < m.revolute_count; ++j) largest = std::max(largest, std::fabs(step[j]));
+    largest = std::max(largest, std::fabs(step[kinematics::kArmJoints]) / m.settings.max_carriage_step_m *
+                                    m.settings.max_joint_step_rad);
   }
   const int steps = std::max(1, static_cast<int>(std::ceil(largest / m.settings.max_joint_step_rad - 1e-12)));
   // Certified sweep. Along q(t) = q0 + t·(q1 − q0) a point of body b moves, relative to a

@@ -32,8 +32,13 @@
 // measures them).
 //
 // Between waypoints the motion is linear in joint space and checked at interior states no
-// further apart than `max_joint_step_rad` in any joint (both end states are checked as
-// waypoints by the caller).
+// further apart than `max_joint_step_rad` in any arm joint and `max_carriage_step_m` in a rail's
+// carriage (both end states are checked as waypoints by the caller).
+//
+// A robot on a rail (kinematics::Robot::on_rail) travels with everything on its mount: the
+// cell's carriage shapes (Cell::rail) become moving bodies fixed to the base link, named and
+// allowed as the cell file names them; a carriage that stands still is the cell's business
+// (Cell::with_carriage_locked_at makes its shapes obstacles).
 
 #include <memory>
 #include <optional>
@@ -57,6 +62,8 @@ enum class MarginMethod {
 struct CollisionSettings {
   double safety_distance_m = 0.010;
   double max_joint_step_rad = 0.017453292519943295;  ///< 1°
+  /// The largest carriage motion between checked states (m), for a robot on a rail.
+  double max_carriage_step_m = 0.010;
   MarginMethod margin_method = MarginMethod::inflated_shapes;
 };
 
@@ -145,7 +152,8 @@ class CollisionWorkspace {
 
   /// The first pair of a body that no joint moves (the robot's base and what is fixed to it)
   /// and an obstacle closer than the safety distance, in configuration_free's order: such a
-  /// pair fails every configuration. Nothing when there is none.
+  /// pair fails every configuration. Nothing when there is none, and always nothing on a rail,
+  /// which moves every body.
   std::optional<Contact> fixed_body_contact();
 
  private:

@@ -51,7 +51,8 @@ LegResult plan_leg(const collision::CollisionModel& model, collision::CollisionW
   for (int k = 1; k <= samples; ++k) {
     Eigen::Isometry3d pose = end_pose;
     pose.translation() += back * (distance * k / samples);
-    kinematics::solve_ik(model.robot(), pose, ik);
+    // The carriage stands still on the straight legs.
+    kinematics::solve_ik(model.robot(), pose, ik, model.robot().rail() ? end_q[kinematics::kArmJoints] : 0.0);
     const int t = leg.outward_is_travel ? k : samples - k;
     if (ik.count == 0) {
       result.ok = false;
@@ -156,10 +157,19 @@ ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, co
                             request.release_q, request.distance_m, collision::Phase::carrying, settings);
   if (request.home && result.approach.complete && result.retreat.complete) {
     collision.detach_pipe();
-    result.from_home = plan_home_move(model, collision, *request.home, result.approach.q.front(),
-                                      "the move from home to the pre-grasp", *request.home, collision::Phase::at_fixture);
-    result.to_home = plan_home_move(model, collision, result.retreat.q.back(), *request.home,
-                                    "the move from the retreat to home", *request.home, collision::Phase::carrying);
+    // On a rail the home pose is the arm's: the job starts at home over the grasp's carriage
+    // position and ends at home over the release's.
+    const auto home_at = [&](const kinematics::Joints& job_end) {
+      kinematics::Joints home = *request.home;
+      for (std::size_t j = kinematics::kArmJoints; j < home.size(); ++j) home[j] = job_end[j];
+      return home;
+    };
+    const kinematics::Joints start = home_at(result.approach.q.front());
+    const kinematics::Joints end = home_at(result.retreat.q.back());
+    result.from_home = plan_home_move(model, collision, start, result.approach.q.front(),
+                                      "the move from home to the pre-grasp", start, collision::Phase::at_fixture);
+    result.to_home = plan_home_move(model, collision, result.retreat.q.back(), end,
+                                    "the move from the retreat to home", end, collision::Phase::carrying);
     if (settings.pipe_attached_on_retreat) collision.attach_pipe(request.tcp_T_pipe, request.grasped_section);
   }
   return result;

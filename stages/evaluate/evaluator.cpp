@@ -26,13 +26,34 @@ bool better(const GraspScore& a, const GraspScore& b) noexcept {
   return a.feasible() && a.total < b.total;
 }
 
+PlacedRobot place_on_carriage(const parse::CarriageSettings& carriage, const kinematics::Robot& robot,
+                              const collision::Cell& cell) {
+  if (!cell.rail()) return {robot, cell};
+  const collision::Rail& rail = *cell.rail();
+  if (!carriage.free) {
+    if (carriage.locked_m == 0) return {robot, cell.with_carriage_locked_at(0)};
+    collision::Cell locked = cell.with_carriage_locked_at(carriage.locked_m);
+    return {robot.placed_at(locked.robot_mount()), std::move(locked)};
+  }
+  kinematics::LinearAxis axis;
+  axis.name = rail.name;
+  axis.direction = rail.direction;
+  axis.limit = {rail.lower_m, rail.upper_m, rail.max_speed_m_s};
+  axis.max_acceleration_m_s2 = rail.max_acceleration_m_s2;
+  return {robot.on_rail(axis), cell};
+}
+
 Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const collision::Cell& cell)
+    : Problem(settings, place_on_carriage(settings.carriage, robot, cell)) {}
+
+Problem::Problem(ProblemSettings settings, const PlacedRobot& placed)
     : settings_(std::move(settings)),
       grid_(settings_.pipe, settings_.grid.len_step_mm, settings_.grid.phi_step_deg),
-      robot_(robot),
-      collision_(robot, cell, settings_.pipe,
+      robot_(placed.robot),
+      collision_(placed.robot, placed.cell, settings_.pipe,
                  collision::CollisionSettings{settings_.collision.safety_distance_m,
                                               settings_.collision.max_joint_step_rad,
+                                              settings_.carriage.max_step_m,
                                               collision::MarginMethod::inflated_shapes}),
       fea_(settings_.pipe, fea::FeaSettings{settings_.fea.max_element_m,
                                             Eigen::Vector3d(0, 0, -kStandardGravity), settings_.fea.shear}) {
@@ -47,6 +68,14 @@ Problem::Problem(ProblemSettings settings, const kinematics::Robot& robot, const
   for (std::size_t j = 0; j < home_.size(); ++j) {
     const auto& limit = robot_.joints()[j].limit;
     home_[j] = std::clamp(0.0, limit.lower, limit.upper);
+  }
+  if (robot_.rail()) {
+    // Whole multiples, so that the positions are exact and the same for every order of one step.
+    const auto& travel = robot_.rail()->limit;
+    const double step = settings_.carriage.step_m;
+    for (auto k = static_cast<long>(std::ceil(travel.lower / step)); k * step <= travel.upper; ++k) {
+      if (k * step >= travel.lower) carriage_positions_.push_back(static_cast<double>(k) * step);
+    }
   }
 }
 
@@ -136,7 +165,7 @@ using State = detail::WorkspaceAccess::State;
 // The vertex objectives' terms of configuration q reached by travelling along u.
 ObjectiveVector vertex_terms_at(State& s, const kinematics::Joints& q, const Eigen::Vector3d& u) {
   s.problem->robot().jacobian(q, s.jacobian);
-  return vertex_terms(VertexInput{q, s.jacobian, u});
+  return vertex_terms(VertexInput{q, s.jacobian, u, s.problem->carriage_direction()});
 }
 
 PositionInput position_input(const fea::PositionDeformation& deformation) {
@@ -239,7 +268,7 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
   s.feasible = true;
   ObjectiveVector& o = result.score.objectives;
   for (std::size_t i = 1; i < chosen.size(); ++i) {
-    const EdgeInput edge{chosen[i - 1], chosen[i]};
+    const EdgeInput edge{chosen[i - 1], chosen[i], p.carriage_m_per_rad()};
     for_each_objective_of<TermKind::edge>([&](Objective k) { o[k] += edge_term(k, edge); });
     const ObjectiveVector vertex = vertex_terms_at(s, chosen[i], s.direction[i]);
     for_each_objective_of<TermKind::vertex>([&](Objective k) { o[k] += vertex[k]; });
@@ -252,7 +281,7 @@ Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost
       wp.joints = chosen[i];
       ObjectiveVector& terms = wp.terms;
       if (i > 0) {
-        const EdgeInput edge{chosen[i - 1], chosen[i]};
+        const EdgeInput edge{chosen[i - 1], chosen[i], p.carriage_m_per_rad()};
         for_each_objective_of<TermKind::edge>([&](Objective k) { terms[k] = edge_term(k, edge); });
         const ObjectiveVector vertex = vertex_terms_at(s, chosen[i], s.direction[i]);
         for_each_objective_of<TermKind::vertex>([&](Objective k) { terms[k] = vertex[k]; });
@@ -335,7 +364,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
   const ObjectiveVector& w = p.weights();
   double path_cost = 0;
   for (std::size_t i = 1; i < n; ++i) {
-    path_cost += edge_cost(w, EdgeInput{chosen[i - 1], chosen[i]}) +
+    path_cost += edge_cost(w, EdgeInput{chosen[i - 1], chosen[i], p.carriage_m_per_rad()}) +
                  vertex_cost(w, vertex_terms_at(s, chosen[i], s.direction[i]));
   }
   Evaluation result = finish_feasible(s, g, path_cost, chosen, report);
@@ -343,6 +372,36 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
   return result;
 }
 
+
+// Appends waypoint i's IK solutions to the IK graph: the arm's, or with a free carriage the
+// arm's at each carriage position from which the TCP is within reach at all, their branches
+// numbered on through the positions.
+void solve_waypoint_ik(State& s, std::size_t i) {
+  const Problem& p = *s.problem;
+  const auto append = [&](std::uint16_t first_branch) {
+    s.vertices.insert(s.vertices.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
+    for (int k = 0; k < s.ik.count; ++k) {
+      kinematics::SolutionTurns turns = s.ik.turns[static_cast<std::size_t>(k)];
+      turns.branch = static_cast<std::uint16_t>(turns.branch + first_branch);
+      s.vertex_turns.push_back(turns);
+    }
+    return s.ik.count > 0 ? static_cast<std::uint16_t>(first_branch + s.ik.turns[static_cast<std::size_t>(s.ik.count - 1)].branch + 1)
+                          : first_branch;
+  };
+  if (p.carriage_positions().empty()) {
+    kinematics::solve_ik(p.robot(), s.tcp[i], s.ik);
+    append(0);
+    return;
+  }
+  const kinematics::Robot& robot = p.robot();
+  const Eigen::Vector3d& tcp = s.tcp[i].translation();
+  std::uint16_t branches = 0;
+  for (const double carriage_m : p.carriage_positions()) {
+    if ((tcp - robot.joint0_origin(carriage_m)).norm() > robot.reach_bound_m()) continue;
+    kinematics::solve_ik(robot, s.tcp[i], s.ik, carriage_m);
+    branches = append(branches);
+  }
+}
 
 // Every waypoint's IK solutions as the IK graph's layers; returns 2 per waypoint without one.
 // With stop_at_unreachable it stops at the first (the layers are then incomplete).
@@ -353,10 +412,8 @@ int solve_all_ik(State& s, bool stop_at_unreachable = false) {
   s.vertex_turns.clear();
   for (std::size_t i = 0; i < n; ++i) {
     s.layer_begin[i] = static_cast<int>(s.vertices.size());
-    kinematics::solve_ik(s.problem->robot(), s.tcp[i], s.ik);
-    s.vertices.insert(s.vertices.end(), s.ik.q.begin(), s.ik.q.begin() + s.ik.count);
-    s.vertex_turns.insert(s.vertex_turns.end(), s.ik.turns.begin(), s.ik.turns.begin() + s.ik.count);
-    if (s.ik.count == 0) {
+    solve_waypoint_ik(s, i);
+    if (s.layer_begin[i] == static_cast<int>(s.vertices.size())) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
       if (stop_at_unreachable) {
@@ -390,7 +447,7 @@ void compute_vertex_costs(State& s) {
   }
 }
 
-// shortest_wrapped_path's edge cost is w·squared_distance, O1's; another edge objective would
+// shortest_wrapped_path's edge cost is w·joint_motion_term, O1's; another edge objective would
 // need its own bounds there.
 constexpr bool joint_motion_is_the_only_edge_objective() {
   for (const ObjectiveDefinition& d : kObjectives) {
@@ -402,7 +459,7 @@ static_assert(joint_motion_is_the_only_edge_objective());
 
 double wrapped_search(State& s, std::span<int> path, std::size_t first_layer) {
   return shortest_wrapped_path(s.wrapped, s.branch_cost, s.problem->weights()[Objective::joint_motion],
-                               s.wrapped_workspace, path, first_layer);
+                               s.wrapped_workspace, path, first_layer, s.problem->carriage_m_per_rad());
 }
 
 // Vertex and edge costs of the IK graph held in s.vertices / s.layer_begin / s.vertex_cost.
@@ -415,7 +472,8 @@ struct PathCosts {
   double edge(int i, int u, int v) const {
     const auto ui = static_cast<std::size_t>(i);
     return edge_cost(w, EdgeInput{s.vertices[static_cast<std::size_t>(s.layer_begin[ui - 1] + u)],
-                                  s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)]});
+                                  s.vertices[static_cast<std::size_t>(s.layer_begin[ui] + v)],
+                                  s.problem->carriage_m_per_rad()});
   }
 };
 
@@ -525,8 +583,10 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
   fill_poses(s, g, nullptr);
   // Most of a grid is out of reach, and neighbouring grasps mostly fail at the same waypoint:
   // the one that failed last is tried first, and the first failure ends the bound.
-  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
-  if (s.ik.count == 0) return GraspScore::kInfinityCost;
+  s.vertices.clear();
+  s.vertex_turns.clear();
+  solve_waypoint_ik(s, s.last_unreachable);
+  if (s.vertices.empty()) return GraspScore::kInfinityCost;
   if (solve_all_ik(s, true) > 0) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   double path = 0;

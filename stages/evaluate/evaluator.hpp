@@ -120,11 +120,24 @@ struct GraspReport {
   ApproachRetreat approach;
 };
 
+/// The robot and the cell as an order's carriage setting places them (parse::CarriageSettings):
+/// without a rail in the cell, both as given; with the carriage locked, the robot's mount and
+/// the carriage's shapes (as obstacles) at its position; with it free, the robot on the rail
+/// (kinematics::Robot::on_rail: joint 6 the carriage position) and the cell as given. `robot`
+/// stands on the cell's robot_mount.
+struct PlacedRobot {
+  kinematics::Robot robot;
+  collision::Cell cell;
+};
+PlacedRobot place_on_carriage(const parse::CarriageSettings& carriage, const kinematics::Robot& robot,
+                              const collision::Cell& cell);
+
 /// What the evaluator needs of an order, built once: its settings and the models built from
-/// them, the robot and the cell.
+/// them, the robot and the cell (placed by place_on_carriage).
 class Problem {
  public:
   Problem(ProblemSettings settings, const kinematics::Robot& robot, const collision::Cell& cell);
+  Problem(ProblemSettings settings, const PlacedRobot& placed);
   /// The problem of `order` (problem_settings(order)).
   Problem(const parse::Order& order, const kinematics::Robot& robot, const collision::Cell& cell);
 
@@ -133,7 +146,17 @@ class Problem {
   /// A_p,i (world ← pipe, m).
   const std::vector<Eigen::Isometry3d>& trajectory() const noexcept { return settings_.trajectory; }
   const frame::GraspGrid& grid() const noexcept { return grid_; }
+  /// The robot as placed on the carriage (a free carriage is its joint 6).
   const kinematics::Robot& robot() const noexcept { return robot_; }
+  /// A free carriage's positions searched at every waypoint (m, increasing): the multiples of the
+  /// order's step within the rail's travel. Empty when the carriage does not move.
+  const std::vector<double>& carriage_positions() const noexcept { return carriage_positions_; }
+  /// O1's scale of carriage travel (m per rad); EdgeInput::carriage_m_per_rad.
+  double carriage_m_per_rad() const noexcept { return settings_.carriage.metres_per_radian; }
+  /// The free rail's direction (world), for O3; nullptr when the carriage does not move.
+  const Eigen::Vector3d* carriage_direction() const noexcept {
+    return robot_.rail() ? &robot_.rail()->direction : nullptr;
+  }
   const collision::CollisionModel& collision_model() const noexcept { return collision_; }
   const fea::FeaModel& fea_model() const noexcept { return fea_; }
   fea::DeformationMemo& deformation_memo() const noexcept { return *deformation_; }
@@ -153,6 +176,7 @@ class Problem {
   std::unique_ptr<fea::DeformationMemo> deformation_;
   kinematics::Joints home_;
   std::vector<std::uint8_t> section_fits_;
+  std::vector<double> carriage_positions_;
 };
 
 /// How the IK graph is searched. Its vertices are every IK solution, turn variants included

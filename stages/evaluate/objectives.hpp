@@ -45,19 +45,23 @@ enum class TermKind { edge, vertex, position };
 enum class Objective : std::size_t { joint_motion, deformation, manipulability };
 inline constexpr std::size_t kObjectiveCount = 3;
 
-/// What an edge term sees: the configurations at waypoints i−1 and i.
+/// What an edge term sees: the configurations at waypoints i−1 and i, and for a robot on a rail
+/// how many metres of carriage travel (joint 6) count as one radian of joint motion.
 struct EdgeInput {
   const kinematics::Joints& from;
   const kinematics::Joints& to;
+  double carriage_m_per_rad = 1.0;
 };
 
 /// What a vertex term sees at waypoint i ≥ 1: the configuration, the arm's world-frame
-/// Jacobian at the TCP there (kinematics/types.hpp) and the unit direction of TCP travel into
-/// it (zero where the TCP moves less than 1 µm).
+/// Jacobian at the TCP there (kinematics/types.hpp), the unit direction of TCP travel into
+/// it (zero where the TCP moves less than 1 µm) and, for a robot on a free rail, the rail's
+/// direction: the whole chain's Jacobian has the column (direction, 0) besides the arm's.
 struct VertexInput {
   const kinematics::Joints& q;
   const kinematics::Jacobian& jacobian;
   const Eigen::Vector3d& travel;
+  const Eigen::Vector3d* carriage_direction = nullptr;
 };
 
 /// What a position term sees: the pipe's deformation with the grasp clamped, the largest
@@ -115,15 +119,29 @@ ObjectiveVector weights_of(const parse::ObjectiveSettings& settings);
 
 // ----- the terms ------------------------------------------------------------------------------
 
-/// O1's term: ‖b − a‖² (rad²).
-inline double joint_motion_term(const EdgeInput& in) noexcept { return kinematics::squared_distance(in.from, in.to); }
+/// O1's term: ‖b − a‖² (rad²) over the arm's joints, then each external axis' travel in
+/// radians at carriage_m_per_rad, (Δs / carriage_m_per_rad)², joint by joint in index order.
+inline double joint_motion_term(const EdgeInput& in) noexcept {
+  double sum = 0;
+  for (std::size_t j = 0; j < kinematics::kArmJoints; ++j) sum += (in.from[j] - in.to[j]) * (in.from[j] - in.to[j]);
+  for (std::size_t j = kinematics::kArmJoints; j < in.from.size(); ++j) {
+    const double d = (in.from[j] - in.to[j]) / in.carriage_m_per_rad;
+    sum += d * d;
+  }
+  return sum;
+}
 
 /// O3's term: the force manipulability α = (uᵀ J_v J_vᵀ u)^(−1/2) = 1/‖J_vᵀ u‖ along the
-/// direction of travel u, J_v the Jacobian's translational rows; 0 where the TCP does not
-/// translate (there is no direction to move in); +∞ where no joint motion moves the TCP along u.
+/// direction of travel u, J_v the translational rows of the whole chain's Jacobian (a free
+/// rail's column adds (direction · u)²); 0 where the TCP does not translate (there is no
+/// direction to move in); +∞ where no joint motion moves the TCP along u.
 inline double force_manipulability_term(const VertexInput& in) noexcept {
   if (in.travel.isZero()) return 0;
-  const double along = (in.jacobian.topRows<3>().transpose() * in.travel).squaredNorm();
+  double along = (in.jacobian.topRows<3>().transpose() * in.travel).squaredNorm();
+  if (in.carriage_direction) {
+    const double rail = in.carriage_direction->dot(in.travel);
+    along += rail * rail;
+  }
   return along > 0 ? 1.0 / std::sqrt(along) : std::numeric_limits<double>::infinity();
 }
 

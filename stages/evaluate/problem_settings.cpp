@@ -4,7 +4,7 @@ namespace pipegrasp::evaluate {
 
 ProblemSettings problem_settings(const parse::Order& order) {
   return ProblemSettings{order.pipe,      order.trajectory, order.grid, weights_of(order.objective),
-                         order.collision, order.fea,        order.approach};
+                         order.collision, order.fea,        order.approach,   order.carriage};
 }
 
 void write_pipe_key(const frame::PipeFrame& pipe, KeyWriter& key) {
@@ -32,7 +32,7 @@ void write_pipe_key(const frame::PipeFrame& pipe, KeyWriter& key) {
 void write_key(const ProblemSettings& settings, KeyWriter& key) {
   // Every field, by name: a field added to ProblemSettings stops this from compiling until it
   // is written here too.
-  const auto& [pipe, trajectory, grid, weights, collision, fea, approach] = settings;
+  const auto& [pipe, trajectory, grid, weights, collision, fea, approach, carriage] = settings;
   write_pipe_key(pipe, key);
   key.label("trajectory");
   key.count(trajectory.size());
@@ -71,6 +71,20 @@ void write_key(const ProblemSettings& settings, KeyWriter& key) {
     key.label("approach");
     key.real(distance_m);
     key.boolean(checked);
+  }
+  {
+    const auto& [free, locked_m, step_m, metres_per_radian, max_step_m] = carriage;
+    // Written only when the carriage moves or stands elsewhere than at 0, so that orders on a
+    // cell without a rail keep their keys.
+    if (free) {
+      key.label("carriage_free");
+      key.real(step_m);
+      key.real(metres_per_radian);
+      key.real(max_step_m);
+    } else if (locked_m != 0) {
+      key.label("carriage_locked_m");
+      key.real(locked_m);
+    }
   }
 }
 

@@ -30,6 +30,8 @@ struct ProblemSettings {
   parse::FeaSettings fea;
   /// The approach and retreat distance, and whether their checks count in Cost(C).
   parse::ApproachSettings approach;
+  /// Where the rail's carriage stands, or how a free one is searched (cells with a rail).
+  parse::CarriageSettings carriage;
 };
 
 /// The settings of `order` (its weights through weights_of()).

@@ -11,8 +11,8 @@ constexpr std::size_t kTurns = kinematics::kMaxTurnVariants;
 using Turns = std::array<int, kJoints>;
 
 // Why the bounds are exact. An edge u → v costs fl(c_u + fl(w·S)), S the squared differences
-// d_0 … d_5 summed left to right in floating point, as squared_distance sums them (further
-// joints, such as a rail, add exact zeros). Rounding is monotone, so replacing c_u by a lower
+// d_0 … d_5 summed left to right in floating point, then a rail's carriage term d_6 (0 without
+// one: x + 0 is x), as joint_motion_term sums them. Rounding is monotone, so replacing c_u by a lower
 // cost, or any d_j by a lower one, never raises the result. A subtree whose joints 0 … k are
 // fixed has the partial sum P_k of its edges exactly, and each later d_j is at least m_j, the
 // least squared difference over the subtree's values of joint j; so its edges cost at least
@@ -51,7 +51,7 @@ struct Scan {
         const std::size_t offset = prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t);
         const double reach = level[offset];
         if (reach == kInfinity) continue;
-        const double c = reach + weight * (partial + source->square[square_at(k, t, tv[k])]);
+        const double c = reach + weight * ((partial + source->square[square_at(k, t, tv[k])]) + source->carriage_square);
         const int u = source->first + static_cast<int>(offset);
         if (c < best || (c == best && u < best_parent)) {
           tu[k] = t;
@@ -145,7 +145,7 @@ void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace&
 
 // Every source's squared differences to target branch `to`, per joint and pair of turns, and
 // their least per target turn.
-void fill_squares(const TurnBranch& to, WrappedPathWorkspace& ws) {
+void fill_squares(const TurnBranch& to, double carriage_m_per_rad, WrappedPathWorkspace& ws) {
   std::vector<Source>& sources = ws.sources;
   constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
   ws.square.resize(sources.size() * kSquares);
@@ -168,6 +168,8 @@ void fill_squares(const TurnBranch& to, WrappedPathWorkspace& ws) {
     }
     s.square = square;
     s.nearest = nearest;
+    const double d = (s.branch->carriage_m - to.carriage_m) / carriage_m_per_rad;
+    s.carriage_square = d * d;
   }
 }
 
@@ -192,6 +194,7 @@ void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinem
       }
       TurnBranch& branch = branches_.back();
       ++branch.count;
+      if (vertices[static_cast<std::size_t>(v)].size() > kJoints) branch.carriage_m = vertices[static_cast<std::size_t>(v)][kJoints];
       for (std::size_t j = 0; j < kJoints; ++j) {
         const int turn = t.turn[j];
         if (turn >= branch.turns[j]) {
@@ -250,7 +253,8 @@ std::size_t WrappedGraph::edge_index(std::size_t i, int u, int v) const noexcept
 }
 
 double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
-                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer) {
+                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer,
+                             double carriage_m_per_rad) {
   assert(weight >= 0);
   const std::span<const int> layers = graph.layers();
   const std::size_t n = graph.layer_count();
@@ -276,7 +280,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         }
         continue;
       }
-      fill_squares(to, ws);
+      fill_squares(to, carriage_m_per_rad, ws);
       Turns tv{};
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
@@ -286,7 +290,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         std::size_t ordered = 0;
         for (const Source& s : ws.sources) {
           if (s.lowest == kInfinity) continue;
-          double rest = 0;
+          double rest = s.carriage_square;
           for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest[j * kTurns + static_cast<std::size_t>(tv[j])];
           order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
         }
@@ -295,7 +299,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         for (std::size_t k = 0; k < ordered; ++k) {
           if (order[k].first > scan.best) break;
           scan.source = order[k].second;
-          scan.rest[kJoints] = 0;
+          scan.rest[kJoints] = scan.source->carriage_square;
           for (std::size_t j = kJoints; j-- > 0;) {
             scan.rest[j] = scan.source->nearest[j * kTurns + static_cast<std::size_t>(tv[j])] + scan.rest[j + 1];
           }

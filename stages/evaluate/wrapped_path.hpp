@@ -9,7 +9,8 @@
 //   ends differ by the same turns, joint by joint: (u + 2πk_u → v + 2πk_v) is the motion
 //   (u → v + 2π(k_v − k_u)) moved a whole turn, the same motion of the same links.
 // - shortest_wrapped_path finds the path of shortest_layered_path with the edge cost
-//   w·Σ_j (a_j − b_j)² (kinematics::squared_distance, evaluate/objectives.hpp's O1): the same
+//   w·Σ_j (a_j − b_j)² (evaluate/objectives.hpp's O1, a rail's carriage one more term that is
+//   constant per branch pair): the same
 //   optimum to the bit, the same path and the same tie-breaking (the lowest vertex index in each
 //   layer), without scanning all k² edges of a layer pair. The squared differences are separable
 //   by joint and a branch's variants are the product of per-joint values, so it searches, per
@@ -41,6 +42,8 @@ struct TurnBranch {
   std::array<int, kinematics::kArmJoints> stride{};  ///< local index step per turn of joint j
   /// Joint j's value at turn t (rad), t < turns[j].
   std::array<std::array<double, kinematics::kMaxTurnVariants>, kinematics::kArmJoints> value{};
+  /// The carriage position (joint 6, m) of all its variants, for a robot on a rail; else 0.
+  double carriage_m = 0;
 };
 
 /// The checks made on one IK graph, shared by turn variants. Reused between graphs: reset()
@@ -137,6 +140,7 @@ struct WrappedSource {
   std::array<std::size_t, kinematics::kArmJoints> level{};
   const double* square = nullptr;   ///< (a − b)² at [j][t_a][t_b], b the target branch's values
   const double* nearest = nullptr;  ///< min over t_a of (a − b)² at [j][t_b]
+  double carriage_square = 0;       ///< ((s_a − s_b) / scale)²: the carriage's term, the same for all variants
   double lowest = kInfinity;        ///< the lowest cost of its variants
 };
 }  // namespace detail
@@ -154,12 +158,13 @@ struct WrappedPathWorkspace {
 
 /// The cheapest path of `graph` through vertices and edges not known to fail, with vertex cost
 /// branch_cost[g] for every variant of global branch g (layer 0's are not counted) and edge cost
-/// weight · kinematics::squared_distance(u, v) (weight ≥ 0): exactly shortest_layered_path's
-/// result (cost, path, ties) on the same graph. Layers before `first_layer` keep their costs
+/// weight · joint_motion_term(u, v) (objectives.hpp; weight ≥ 0, the carriage's travel at
+/// carriage_m_per_rad): exactly shortest_layered_path's result (cost, path, ties) on the same graph. Layers before `first_layer` keep their costs
 /// from the previous call with `ws` (pass 0 the first time, and whenever the graph was reset):
 /// a lazy search that just dropped a vertex or an edge of layer i only recomputes from there.
 /// Returns kInfinity (path untouched) when no path exists.
 double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
-                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer = 0);
+                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer = 0,
+                             double carriage_m_per_rad = 1.0);
 
 }  // namespace pipegrasp::evaluate

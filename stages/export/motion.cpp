@@ -107,17 +107,24 @@ Motion build_motion(const kinematics::Robot& robot, const MotionPlan& plan,
   auto add = [&](MoveKind kind, const Joints& q, GripperAction action = GripperAction::none) {
     motion.moves.push_back(Move{kind, q, action, 0.0, 0.0});
   };
-  if (plan.home) add(MoveKind::home, *plan.home);
+  if (plan.home && plan.home->size() != plan.pre_grasp.size())
+    throw ExportError("motion plan: the home pose has another number of joints than the job");
+  // External axes (a rail's carriage) are not part of the home pose: the job starts at home
+  // where it grasps and ends at home where it released, as the planner checked it.
+  const auto home_beside = [&](const Joints& job_end) {
+    Joints home = *plan.home;
+    for (std::size_t j = kinematics::kArmJoints; j < home.size(); ++j) home[j] = job_end[j];
+    return home;
+  };
+  if (plan.home) add(MoveKind::home, home_beside(plan.pre_grasp));
   add(MoveKind::pre_grasp, plan.pre_grasp);
   for (const Joints& q : plan.approach) add(MoveKind::approach, q);
   add(MoveKind::grasp, plan.path.front(), GripperAction::close);
   for (std::size_t i = 1; i + 1 < plan.path.size(); ++i) add(MoveKind::carry, plan.path[i]);
   add(MoveKind::release, plan.path.back(), GripperAction::open);
   for (const Joints& q : plan.retreat) add(MoveKind::retreat, q);
-  if (plan.home) add(MoveKind::home, *plan.home);
+  if (plan.home) add(MoveKind::home, home_beside(plan.retreat.back()));
 
-  if (plan.home && plan.home->size() != plan.pre_grasp.size())
-    throw ExportError("motion plan: the home pose has another number of joints than the job");
   for (std::size_t k = 0; k < motion.moves.size(); ++k) {
     if (!finite(motion.moves[k].q))
       throw ExportError("motion plan: " + describe(k, motion.moves[k]) +

@@ -44,10 +44,14 @@ Joints clamp_to_limits(const Robot& robot, Joints q) {
 
 }  // namespace
 
-void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept {
+void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out,
+              double carriage_m) noexcept {
   out.count = 0;
   out.truncated = false;
-  const Eigen::Isometry3d base_T_flange = robot.base_T_world() * world_T_tcp * robot.tcp_T_flange();
+  const bool on_rail = robot.rail().has_value();
+  Eigen::Isometry3d mount_relative_tcp = world_T_tcp;  // the TCP as seen with the carriage at 0
+  if (on_rail) mount_relative_tcp.translation() -= robot.rail()->direction * carriage_m;
+  const Eigen::Isometry3d base_T_flange = robot.base_T_world() * mount_relative_tcp * robot.tcp_T_flange();
   AnalyticSolutions raw;
   analytic_inverse(robot.analytic_model(), base_T_flange, raw);
 
@@ -79,7 +83,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
       reachable = n > 0;
     }
     if (!reachable) continue;
-    const auto branch_number = static_cast<std::uint8_t>(branches_out++);
+    const auto branch_number = static_cast<std::uint16_t>(branches_out++);
 
     int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
     for (;;) {
@@ -95,6 +99,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
         q[j] = variants[j][index[j]];
         turns.turn[j] = static_cast<std::uint8_t>(index[j]);
       }
+      if (on_rail) q[kArmJoints] = carriage_m;
       int j = static_cast<int>(kArmJoints) - 1;
       while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
       if (j < 0) break;

@@ -25,7 +25,7 @@ inline constexpr int kMaxTurnVariants = 4;
 /// it takes. Turn variants of one branch are the same robot pose: they differ only in how many
 /// turns a joint has made.
 struct SolutionTurns {
-  std::uint8_t branch = 0;                      ///< 0, 1, 2, … in the order of the solutions
+  std::uint16_t branch = 0;                     ///< 0, 1, 2, … in the order of the solutions
   std::array<std::uint8_t, kArmJoints> turn{};  ///< per arm joint, 0 = the lowest value
 };
 
@@ -54,7 +54,10 @@ inline constexpr double kDuplicateTolerance = 1e-6;
 /// Σ_j t_j · Π_{l>j} n_l (`turns` says which is which). The same input gives the same output.
 /// Accuracy: each solution reproduces the pose to about 1e-12 m / 1e-12 rad away from
 /// singularities and never worse than the analytic model's agreement with the URDF (1e-9).
-void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept;
+/// On a rail (Robot::on_rail) the arm is solved with the carriage at `carriage_m` (within the
+/// travel), which every solution carries as joint 6; without one `carriage_m` is ignored.
+void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out,
+              double carriage_m = 0) noexcept;
 
 struct NumericIkOptions {
   int max_iterations = 200;

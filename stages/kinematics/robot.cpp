@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -638,6 +639,20 @@ Robot Robot::placed_at(const Eigen::Isometry3d& world_T_mount) const {
   return copy;
 }
 
+Robot Robot::on_rail(const LinearAxis& axis) const {
+  assert(!rail_ && joints_.size() == kArmJoints);
+  Robot copy = *this;
+  copy.rail_ = axis;
+  copy.joints_.push_back(JointInfo{axis.name, axis.limit});
+  if (copy.home_) {
+    Joints home(copy.joints_.size());
+    std::copy(home_->begin(), home_->end(), home.begin());
+    home[kArmJoints] = std::clamp(0.0, axis.limit.lower, axis.limit.upper);
+    copy.home_ = home;
+  }
+  return copy;
+}
+
 void Robot::rebuild_fast_path() {
   world_T_base_ = world_T_mount_ * mounting_;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();
@@ -654,6 +669,8 @@ void Robot::rebuild_fast_path() {
   }
   last_T_flange_ = pending;
   last_T_tcp_ = pending * flange_T_tcp_;
+  reach_bound_m_ = last_T_tcp_.translation().norm();
+  for (std::size_t i = 1; i < kArmJoints; ++i) reach_bound_m_ += moving_[i].origin.translation().norm();
   world_T_joint0_ = world_T_base_ * base_T_joint0_;
   base_T_world_ = world_T_base_.inverse(Eigen::Isometry);
   tcp_T_flange_ = flange_T_tcp_.inverse(Eigen::Isometry);
@@ -718,12 +735,19 @@ Eigen::Isometry3d Robot::evaluate(const Joints& q, const Eigen::Isometry3d& star
   return end;
 }
 
+Eigen::Isometry3d Robot::world_T_joint0(const Joints& q) const noexcept {
+  if (!rail_) return world_T_joint0_;
+  Eigen::Isometry3d start = world_T_joint0_;
+  start.translation() += rail_->direction * q[kArmJoints];
+  return start;
+}
+
 Eigen::Isometry3d Robot::tcp_pose(const Joints& q) const noexcept {
-  return evaluate<false>(q, world_T_joint0_, last_T_tcp_, nullptr);
+  return evaluate<false>(q, world_T_joint0(q), last_T_tcp_, nullptr);
 }
 
 Eigen::Isometry3d Robot::flange_pose(const Joints& q) const noexcept {
-  return evaluate<false>(q, world_T_joint0_, last_T_flange_, nullptr);
+  return evaluate<false>(q, world_T_joint0(q), last_T_flange_, nullptr);
 }
 
 Eigen::Isometry3d Robot::chain_pose(const Joints& q) const noexcept {
@@ -731,19 +755,22 @@ Eigen::Isometry3d Robot::chain_pose(const Joints& q) const noexcept {
 }
 
 void Robot::jacobian(const Joints& q, Jacobian& out) const noexcept {
-  evaluate<true>(q, world_T_joint0_, last_T_tcp_, &out);
+  evaluate<true>(q, world_T_joint0(q), last_T_tcp_, &out);
 }
 
 Eigen::Isometry3d Robot::tcp_pose_and_jacobian(const Joints& q, Jacobian& out) const noexcept {
-  return evaluate<true>(q, world_T_joint0_, last_T_tcp_, &out);
+  return evaluate<true>(q, world_T_joint0(q), last_T_tcp_, &out);
 }
 
 void Robot::link_poses(const Joints& q, std::span<Eigen::Isometry3d> out) const noexcept {
   if (out.empty() || links_.empty()) return;
   Eigen::Matrix3d r = world_T_base_.linear();
   Eigen::Vector3d p = world_T_base_.translation();
+  if (rail_) p += rail_->direction * q[kArmJoints];
   const std::size_t n = std::min(out.size(), links_.size());
-  out[0] = world_T_base_;
+  out[0].linear() = r;
+  out[0].translation() = p;
+  out[0].makeAffine();
   for (std::size_t k = 1; k < n; ++k) {
     const Step& step = steps_[k - 1];
     compose(r, p, step);

@@ -35,6 +35,15 @@ struct RobotLoadOptions {
   int consistency_samples = 256;
 };
 
+/// A linear external axis carrying the robot's mount (a rail's carriage): at position s (m) the
+/// mount stands s further along `direction` (world) than at 0.
+struct LinearAxis {
+  std::string name = "rail";  ///< joint name (ROS)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< unit, world
+  JointLimit limit;  ///< travel (m) and top speed (m/s)
+  double max_acceleration_m_s2 = 0;
+};
+
 class Robot {
  public:
   /// Loads a robot file and its URDF. Throws InputError (naming the file, field and problem)
@@ -51,6 +60,14 @@ class Robot {
 
   /// The same robot on another mount: world_T_base becomes world_T_mount · mounting.
   Robot placed_at(const Eigen::Isometry3d& world_T_mount) const;
+  /// The same robot with its mount on a linear axis: a seventh joint (index 6, metres), the
+  /// carriage position, which translates the mount, and everything on it, by
+  /// axis.direction · q[6]. world_T_mount() and world_T_base() are the poses at position 0. The
+  /// home pose, when there is one, gets the carriage at the position within the travel nearest 0.
+  /// Expects a robot without external axes and a unit direction.
+  Robot on_rail(const LinearAxis& axis) const;
+  /// The linear axis the mount travels on (joint 6), when on_rail made this robot.
+  const std::optional<LinearAxis>& rail() const noexcept { return rail_; }
 
   const std::string& name() const noexcept { return name_; }
   const std::filesystem::path& file() const noexcept { return file_; }
@@ -117,7 +134,18 @@ class Robot {
   /// must reproduce.
   Eigen::Isometry3d chain_pose(const Joints& q) const noexcept;
 
-  /// Geometric Jacobian at the TCP point in the world frame (see Jacobian in types.hpp).
+  /// A bound on the TCP's distance from the first joint's origin (world_T_joint0), over every
+  /// configuration: the lengths of the chain's fixed translations from there to the TCP
+  /// summed. A pose farther away than this from every carriage position is out of reach.
+  double reach_bound_m() const noexcept { return reach_bound_m_; }
+  /// The first joint's origin in the world with the carriage at `carriage_m` (0 without a rail).
+  Eigen::Vector3d joint0_origin(double carriage_m = 0) const noexcept {
+    return rail_ ? Eigen::Vector3d(world_T_joint0_.translation() + rail_->direction * carriage_m)
+                 : Eigen::Vector3d(world_T_joint0_.translation());
+  }
+
+  /// Geometric Jacobian of the arm's six joints at the TCP point in the world frame (see
+  /// Jacobian in types.hpp). A rail's column is (direction, 0): it translates the TCP.
   void jacobian(const Joints& q, Jacobian& out) const noexcept;
   /// tcp_pose and jacobian in one pass (cheaper than both).
   Eigen::Isometry3d tcp_pose_and_jacobian(const Joints& q, Jacobian& out) const noexcept;
@@ -143,6 +171,8 @@ class Robot {
 
   Robot() = default;
   void rebuild_fast_path();
+  // world_T_joint0_ moved with the carriage at q's rail position.
+  Eigen::Isometry3d world_T_joint0(const Joints& q) const noexcept;
   template <bool kWithJacobian>
   Eigen::Isometry3d evaluate(const Joints& q, const Eigen::Isometry3d& start_T_joint0,
                              const Eigen::Isometry3d& last_T_end,
@@ -158,6 +188,8 @@ class Robot {
   std::optional<std::vector<DisabledPair>> self_collision_disabled_;
   GripperLoad gripper_load_;
   std::optional<Joints> home_;
+  std::optional<LinearAxis> rail_;
+  double reach_bound_m_ = 0;
   Eigen::Isometry3d world_T_mount_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d mounting_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_base_ = Eigen::Isometry3d::Identity();

@@ -99,6 +99,20 @@ OptimiserSettings read_optimiser(const Field& o) {
   return s;
 }
 
+CarriageSettings read_carriage(const Field& c) {
+  CarriageSettings s;
+  if (c.has("locked_mm")) {
+    s.locked_m = c["locked_mm"].as_double() / 1000.0;
+    return s;
+  }
+  const Field free = c["free"];
+  s.free = true;
+  s.step_m = free["step_mm"].as_double() / 1000.0;
+  s.metres_per_radian = free["metres_per_radian"].as_double();
+  s.max_step_m = free["max_step_mm"].as_double() / 1000.0;
+  return s;
+}
+
 }  // namespace
 
 Order read_order(const Document& doc, const std::filesystem::path& allowed_root) {
@@ -119,6 +133,8 @@ Order read_order(const Document& doc, const std::filesystem::path& allowed_root)
               .fea = {root["fea"]["max_element_mm"].as_double() / 1000.0, root["fea"]["shear"].as_bool()},
               .approach = {root["approach"]["distance_mm"].as_double() / 1000.0,
                            root["approach"]["checked"].as_bool()},
+              .carriage = read_carriage(root["carriage"]),
+              .carriage_origin = {root["carriage"].location(), root["carriage"].path()},
               .export_formats = {},
               .export_origins = {},
               .sections_origin = {}};

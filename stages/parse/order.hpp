@@ -103,6 +103,15 @@ struct ApproachSettings {
   bool checked = true;        ///< a failed approach or retreat counts in Cost(C)
 };
 
+/// carriage: how the rail's carriage moves (orders on a cell with a rail; collision/cell.hpp).
+struct CarriageSettings {
+  bool free = false;    ///< chosen per waypoint (free) or standing at locked_m
+  double locked_m = 0;  ///< the carriage's position when locked (m)
+  double step_m = 0.100;            ///< free: the spacing of the positions searched (m, > 0)
+  double metres_per_radian = 1.0;   ///< free: carriage travel counted as one radian in O1 (m, > 0)
+  double max_step_m = 0.010;        ///< free: the largest carriage motion between checked states (m, > 0)
+};
+
 struct Order {
   std::string id;                     ///< a safe file name: results go to OUT/<id>/
   std::filesystem::path file;         ///< the order file, as given
@@ -117,6 +126,8 @@ struct Order {
   CollisionSettings collision;
   FeaSettings fea;
   ApproachSettings approach;
+  CarriageSettings carriage;
+  frame::Origin carriage_origin;  ///< where `carriage` is written (or the root, by default)
   std::vector<std::string> export_formats;  ///< program formats and "report", each once, in the file's order
   std::vector<frame::Origin> export_origins;  ///< where each of export_formats is written
   frame::Origin sections_origin;              ///< where pipe.sections is written

@@ -62,7 +62,9 @@ TEST(ContextKey, EveryProblemSettingChangesIt) {
     EXPECT_NE(key, key_of(edit)) << what;
   };
   {
-    const auto& [pipe, trajectory, grid, weights, collision, fea, approach] = c.problem->settings();
+    const auto& [pipe, trajectory, grid, weights, collision, fea, approach, carriage] = c.problem->settings();
+    const auto& [free, locked_m, step_m, metres_per_radian, max_step_m] = carriage;
+    (void)free, (void)locked_m, (void)step_m, (void)metres_per_radian, (void)max_step_m;
     (void)pipe, (void)trajectory, (void)weights;
     const auto& [len_step_mm, phi_step_deg] = grid;
     const auto& [safety_distance_m, max_joint_step_rad] = collision;
@@ -95,7 +97,22 @@ TEST(ContextKey, EveryProblemSettingChangesIt) {
   changes("fea.shear", [](evaluate::ProblemSettings& s) { s.fea.shear = !s.fea.shear; });
   changes("approach.distance_m", [&](evaluate::ProblemSettings& s) { nudge(s.approach.distance_m); });
   changes("approach.checked", [](evaluate::ProblemSettings& s) { s.approach.checked = !s.approach.checked; });
-  EXPECT_EQ(fields, 10 + static_cast<int>(evaluate::kObjectiveCount));
+  changes("carriage.locked_m", [&](evaluate::ProblemSettings& s) { s.carriage.locked_m = 0.5; });
+  changes("carriage.free", [](evaluate::ProblemSettings& s) { s.carriage.free = true; });
+  // A free carriage's settings, each against the free carriage's key.
+  evaluate::ProblemSettings free_settings = c.problem->settings();
+  free_settings.carriage.free = true;
+  const std::string free_key = cli::context_key(evaluate::Problem(free_settings, *c.robot, *c.cell), false);
+  auto free_changes = [&](const char* what, const std::function<void(evaluate::ProblemSettings&)>& edit) {
+    ++fields;
+    evaluate::ProblemSettings settings = free_settings;
+    edit(settings);
+    EXPECT_NE(free_key, cli::context_key(evaluate::Problem(settings, *c.robot, *c.cell), false)) << what;
+  };
+  free_changes("carriage.step_m", [&](evaluate::ProblemSettings& s) { nudge(s.carriage.step_m); });
+  free_changes("carriage.metres_per_radian", [&](evaluate::ProblemSettings& s) { nudge(s.carriage.metres_per_radian); });
+  free_changes("carriage.max_step_m", [&](evaluate::ProblemSettings& s) { nudge(s.carriage.max_step_m); });
+  EXPECT_EQ(fields, 15 + static_cast<int>(evaluate::kObjectiveCount));
   // The same settings give the same key.
   EXPECT_EQ(key, key_of([](evaluate::ProblemSettings&) {}));
 }
