@@ -182,7 +182,7 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          step_mm: {description: "spacing of the carriage positions searched", type: number, minimum: 5, maximum: 10000, default: 100}
+          step_mm: {description: "spacing of the carriage positions searched", type: number, minimum: 5, maximum: 10000, default: 200}
           metres_per_radian: {description: "carriage travel that counts as one radian of joint motion in O1", type: number, exclusiveMinimum: 0, maximum: 100, default: 1}
           max_step_mm: {description: "the largest carriage motion between the states checked along a segment", type: number, exclusiveMinimum: 0, maximum: 1000, default: 10}
     oneOf:

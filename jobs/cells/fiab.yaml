@@ -10,9 +10,22 @@ robot_mount:
   # robot base upside down on it.
   position_mm: [2000, 0, 2250]
   rpy_deg: [0, 0, 0]
+# The carriage runs on the overhead rail from 1 m before the end wall to 0.5 m before the
+# doors; robot_mount is its plate at carriage position 0. An order locks the carriage (by default
+# at 0) or lets pipegrasp choose its position per waypoint.
+rail:
+  direction: [1, 0, 0]
+  travel_mm: [-1000, 3400]
+  max_speed_mm_s: 1000
+  max_acceleration_mm_s2: 2000
+  carriage:
+    # The carriage's plate between the rail and the robot's mounting flange.
+    - {name: carriage, box: {size_mm: [500, 300, 20]}, pose: {position_mm: [0, 0, 10], rpy_deg: [0, 0, 0]}}
 fixture: [fixture_support_a, fixture_support_b]
 allowed_collisions:
   - [rail, base_link]
+  - [rail, carriage]
+  - [carriage, base_link]
 obstacles:
   # Container shell (20 mm panels outside the clear inner space).
   - {name: floor, box: {size_mm: [5900, 2350, 20]}, pose: {position_mm: [2950, 0, -10], rpy_deg: [0, 0, 0]}}

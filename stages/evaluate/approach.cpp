@@ -113,26 +113,39 @@ LegResult plan_leg(const collision::CollisionModel& model, collision::CollisionW
   return result;
 }
 
-// The joint move `from` → `to` between the home pose and the job, checked without the pipe.
+// The joint moves through `q` between the home pose and the job, checked without the pipe; the
+// home poses among them are checked as configurations too.
 LegResult plan_home_move(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
-                         const kinematics::Joints& from, const kinematics::Joints& to, const char* name,
-                         const kinematics::Joints& home, collision::Phase phase) {
+                         std::vector<kinematics::Joints> q, std::size_t homes_from, std::size_t homes_to,
+                         const char* name, collision::Phase phase) {
   LegResult result;
-  result.q = {from, to};
-  result.samples = 1;
+  result.q = std::move(q);
+  result.samples = static_cast<int>(result.q.size()) - 1;
   result.complete = true;
   collision::Contact contact;
-  if (!collision.configuration_free(home, phase, &contact)) {
-    result.ok = false;
-    result.failure = std::string("the home pose: ") + model.describe(contact);
-  } else if (!collision.segment_free(from, to, phase, &contact)) {
-    result.ok = false;
-    result.failure = std::string(name) + ": " + model.describe(contact);
+  for (std::size_t k = homes_from; k < homes_to && result.ok; ++k) {
+    if (!collision.configuration_free(result.q[k], phase, &contact)) {
+      result.ok = false;
+      result.failure = std::string("the home pose") + (homes_to - homes_from > 1 && k > homes_from ? " beside the job" : "") +
+                       ": " + model.describe(contact);
+    }
+  }
+  for (std::size_t k = 1; k < result.q.size() && result.ok; ++k) {
+    if (!collision.segment_free(result.q[k - 1], result.q[k], phase, &contact)) {
+      result.ok = false;
+      result.failure = std::string(name) + ": " + model.describe(contact);
+    }
   }
   return result;
 }
 
 }  // namespace
+
+kinematics::Joints home_beside(const kinematics::Joints& home, const kinematics::Joints& job) {
+  kinematics::Joints q = home;
+  for (std::size_t j = kinematics::kArmJoints; j < q.size(); ++j) q[j] = job[j];
+  return q;
+}
 
 const std::string& ApproachRetreat::job_failure() const noexcept {
   static const std::string none;
@@ -157,19 +170,24 @@ ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, co
                             request.release_q, request.distance_m, collision::Phase::carrying, settings);
   if (request.home && result.approach.complete && result.retreat.complete) {
     collision.detach_pipe();
-    // On a rail the home pose is the arm's: the job starts at home over the grasp's carriage
-    // position and ends at home over the release's.
-    const auto home_at = [&](const kinematics::Joints& job_end) {
-      kinematics::Joints home = *request.home;
-      for (std::size_t j = kinematics::kArmJoints; j < home.size(); ++j) home[j] = job_end[j];
-      return home;
-    };
-    const kinematics::Joints start = home_at(result.approach.q.front());
-    const kinematics::Joints end = home_at(result.retreat.q.back());
-    result.from_home = plan_home_move(model, collision, start, result.approach.q.front(),
-                                      "the move from home to the pre-grasp", start, collision::Phase::at_fixture);
-    result.to_home = plan_home_move(model, collision, result.retreat.q.back(), end,
-                                    "the move from the retreat to home", end, collision::Phase::carrying);
+    const kinematics::Joints& home = *request.home;
+    const kinematics::Joints& pre_grasp = result.approach.q.front();
+    const kinematics::Joints& retreat_end = result.retreat.q.back();
+    if (home.size() > kinematics::kArmJoints) {
+      // On a rail the robot travels folded at home: the carriage moves with the arm at its
+      // home pose, and the arm moves with the carriage standing (home_beside, motion.hpp).
+      const kinematics::Joints home_at_grasp = home_beside(home, pre_grasp);
+      const kinematics::Joints home_at_release = home_beside(home, retreat_end);
+      result.from_home = plan_home_move(model, collision, {home, home_at_grasp, pre_grasp}, 0, 2,
+                                        "the move from home to the pre-grasp", collision::Phase::at_fixture);
+      result.to_home = plan_home_move(model, collision, {retreat_end, home_at_release, home}, 1, 3,
+                                      "the move from the retreat to home", collision::Phase::carrying);
+    } else {
+      result.from_home = plan_home_move(model, collision, {home, pre_grasp}, 0, 1,
+                                        "the move from home to the pre-grasp", collision::Phase::at_fixture);
+      result.to_home = plan_home_move(model, collision, {retreat_end, home}, 1, 2,
+                                      "the move from the retreat to home", collision::Phase::carrying);
+    }
     if (settings.pipe_attached_on_retreat) collision.attach_pipe(request.tcp_T_pipe, request.grasped_section);
   }
   return result;

@@ -299,10 +299,12 @@ int approach_cost(State& s, const frame::GridGrasp& g, const std::vector<kinemat
   const bool checked = s.problem->settings().approach.checked;
   if (!checked && !report) return 0;
   ApproachRequest request = approach_request(*s.problem, g, chosen.front(), chosen.back());
-  // The home moves belong to the job, not to the search: planned for the report only.
-  if (report) request.home = s.problem->robot().home();
+  // The home moves belong to the job, not to the search: planned for the report only. On a free
+  // rail they are the carriage's travel across the cell to and from the job, and count.
+  const bool home_counts = checked && s.problem->robot().rail() && s.problem->robot().home();
+  if (report || home_counts) request.home = s.problem->robot().home();
   ApproachRetreat planned = plan_approach_retreat(s.problem->collision_model(), s.approach_collision, s.ik, request);
-  const int cost = checked && !planned.ok() ? 1 : 0;
+  const int cost = checked && !(home_counts ? planned.job_ok() : planned.ok()) ? 1 : 0;
   s.approach_failed = cost > 0;
   if (report) {
     report->approach_planned = true;

@@ -44,7 +44,14 @@
 // a failed approach or retreat adds 1 to Cost(C), so the optimisers skip the grasp like any
 // other violation; the lower bound stays valid because this only ever makes a grasp worse.
 // With approach.checked false they are planned only when a report is asked for, and reported
-// without changing the score.
+// without changing the score. The moves between the home pose and the job count only for a
+// robot on a free rail, where they are the carriage's travel across the cell (approach.hpp).
+//
+// A free carriage (ProblemSettings::carriage) makes the carriage position joint 6: a layer's
+// vertices are the arm's IK solutions at every carriage position of Problem::carriage_positions()
+// from which the TCP lies within Robot::reach_bound_m() (farther ones are skipped before any IK),
+// position by position. O1 counts the carriage's travel at carriage_m_per_rad metres per radian;
+// O3 takes the rail's column into the Jacobian (objectives.hpp).
 //
 // Problem is immutable except for its deformation memo (thread-safe). EvaluationWorkspace is
 // per thread. Evaluating the same grasp gives bit-identical results in any thread, in any order.

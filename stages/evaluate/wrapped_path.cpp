@@ -143,14 +143,31 @@ void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace&
   for (Source& s : sources) s.tree = ws.subtree.data();
 }
 
-// Every source's squared differences to target branch `to`, per joint and pair of turns, and
-// their least per target turn.
-void fill_squares(const TurnBranch& to, double carriage_m_per_rad, WrappedPathWorkspace& ws) {
+// The previous layer's sources grouped by carriage position (consecutive branches share one:
+// the IK graph lists a layer's branches position by position), with each group's lowest cost.
+void build_groups(WrappedPathWorkspace& ws) {
+  ws.groups.clear();
+  for (std::size_t b = 0; b < ws.sources.size(); ++b) {
+    const double carriage_m = ws.sources[b].branch->carriage_m;
+    if (ws.groups.empty() || ws.groups.back().carriage_m != carriage_m) ws.groups.push_back({b, b, carriage_m, kInfinity});
+    auto& group = ws.groups.back();
+    group.end = b + 1;
+    group.lowest = std::min(group.lowest, ws.sources[b].lowest);
+  }
+  ws.group_filled.assign(ws.groups.size(), 0);
+  ws.group_order.resize(ws.groups.size());
+  constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
+  ws.square.resize(ws.sources.size() * kSquares);
+  ws.nearest.resize(ws.sources.size() * kNearest);
+}
+
+// The squared differences of sources [begin, end) to target branch `to`, per joint and pair of
+// turns, and their least per target turn.
+void fill_squares(const TurnBranch& to, double carriage_m_per_rad, WrappedPathWorkspace& ws, std::size_t begin,
+                  std::size_t end) {
   std::vector<Source>& sources = ws.sources;
   constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
-  ws.square.resize(sources.size() * kSquares);
-  ws.nearest.resize(sources.size() * kNearest);
-  for (std::size_t b = 0; b < sources.size(); ++b) {
+  for (std::size_t b = begin; b < end; ++b) {
     Source& s = sources[b];
     double* square = ws.square.data() + b * kSquares;
     double* nearest = ws.nearest.data() + b * kNearest;
@@ -267,6 +284,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
   }
   for (std::size_t i = first_layer; i < n; ++i) {
     build_trees(graph, i - 1, ws);
+    build_groups(ws);
     const bool check_edges = graph.has_failing_edge(i);
     const std::span<const TurnBranch> targets = graph.branches(i);
     for (std::size_t b = 0; b < targets.size(); ++b) {
@@ -280,30 +298,51 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         }
         continue;
       }
-      fill_squares(to, carriage_m_per_rad, ws);
+      // Carriage positions nearest in cost first: every edge from a group costs at least its
+      // lowest cost plus w times the carriage's term (the arm's terms are ≥ 0 and rounding is
+      // monotone), so the groups past the best candidate are never filled in. Without a rail
+      // there is one group.
+      std::fill(ws.group_filled.begin(), ws.group_filled.end(), 0);
+      for (std::size_t g = 0; g < ws.groups.size(); ++g) {
+        const double d = (ws.groups[g].carriage_m - to.carriage_m) / carriage_m_per_rad;
+        ws.group_order[g] = {ws.groups[g].lowest == kInfinity ? kInfinity : ws.groups[g].lowest + weight * (d * d), g};
+      }
+      if (ws.groups.size() > 1) {
+        std::sort(ws.group_order.begin(), ws.group_order.end(),
+                  [](const auto& a, const auto& c) { return a.first < c.first || (a.first == c.first && a.second < c.second); });
+      }
       Turns tv{};
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
       for (int o = 0; o < to.count; ++o) {
         for (std::size_t j = 0; j < kJoints; ++j) tv[j] = (o / to.stride[j]) % to.turns[j];
         Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges};
-        std::size_t ordered = 0;
-        for (const Source& s : ws.sources) {
-          if (s.lowest == kInfinity) continue;
-          double rest = s.carriage_square;
-          for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest[j * kTurns + static_cast<std::size_t>(tv[j])];
-          order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
-        }
-        std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ordered),
-                  [](const auto& a, const auto& c) { return a.first < c.first; });
-        for (std::size_t k = 0; k < ordered; ++k) {
-          if (order[k].first > scan.best) break;
-          scan.source = order[k].second;
-          scan.rest[kJoints] = scan.source->carriage_square;
-          for (std::size_t j = kJoints; j-- > 0;) {
-            scan.rest[j] = scan.source->nearest[j * kTurns + static_cast<std::size_t>(tv[j])] + scan.rest[j + 1];
+        for (const auto& [group_bound, g] : ws.group_order) {
+          if (group_bound == kInfinity || group_bound > scan.best) break;
+          const auto& group = ws.groups[g];
+          if (!ws.group_filled[g]) {
+            ws.group_filled[g] = 1;
+            fill_squares(to, carriage_m_per_rad, ws, group.begin, group.end);
           }
-          scan.descend(0, 0, 0.0);
+          std::size_t ordered = 0;
+          for (std::size_t k = group.begin; k < group.end; ++k) {
+            const Source& s = ws.sources[k];
+            if (s.lowest == kInfinity) continue;
+            double rest = s.carriage_square;
+            for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest[j * kTurns + static_cast<std::size_t>(tv[j])];
+            order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
+          }
+          std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ordered),
+                    [](const auto& a, const auto& c) { return a.first < c.first; });
+          for (std::size_t k = 0; k < ordered; ++k) {
+            if (order[k].first > scan.best) break;
+            scan.source = order[k].second;
+            scan.rest[kJoints] = scan.source->carriage_square;
+            for (std::size_t j = kJoints; j-- > 0;) {
+              scan.rest[j] = scan.source->nearest[j * kTurns + static_cast<std::size_t>(tv[j])] + scan.rest[j + 1];
+            }
+            scan.descend(0, 0, 0.0);
+          }
         }
         const auto v = static_cast<std::size_t>(to_first + o);
         if (scan.best_parent >= 0) {

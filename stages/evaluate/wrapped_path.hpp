@@ -154,6 +154,16 @@ struct WrappedPathWorkspace {
   std::vector<double> nearest;    ///< per (previous branch, joint, target turn): min over a
   std::vector<detail::WrappedSource> sources;
   std::vector<std::pair<double, const detail::WrappedSource*>> source_order;
+  /// The previous layer's branches by carriage position (one group without a rail): the range
+  /// of sources at one position, its carriage position and the lowest cost of its variants.
+  struct CarriageGroup {
+    std::size_t begin = 0, end = 0;
+    double carriage_m = 0;
+    double lowest = kInfinity;
+  };
+  std::vector<CarriageGroup> groups;
+  std::vector<std::pair<double, std::size_t>> group_order;  ///< (bound, group) for one target branch
+  std::vector<std::uint8_t> group_filled;                   ///< squares filled for the target branch
 };
 
 /// The cheapest path of `graph` through vertices and edges not known to fail, with vertex cost

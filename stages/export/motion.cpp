@@ -109,21 +109,23 @@ Motion build_motion(const kinematics::Robot& robot, const MotionPlan& plan,
   };
   if (plan.home && plan.home->size() != plan.pre_grasp.size())
     throw ExportError("motion plan: the home pose has another number of joints than the job");
-  // External axes (a rail's carriage) are not part of the home pose: the job starts at home
-  // where it grasps and ends at home where it released, as the planner checked it.
-  const auto home_beside = [&](const Joints& job_end) {
-    Joints home = *plan.home;
-    for (std::size_t j = kinematics::kArmJoints; j < home.size(); ++j) home[j] = job_end[j];
-    return home;
+  // On a rail the carriage travels with the arm folded at home (evaluate/approach.hpp).
+  const auto home_beside = [&](const Joints& job) {
+    Joints q = *plan.home;
+    for (std::size_t j = kinematics::kArmJoints; j < q.size(); ++j) q[j] = job[j];
+    return q;
   };
-  if (plan.home) add(MoveKind::home, home_beside(plan.pre_grasp));
+  const bool travels = plan.home && plan.home->size() > kinematics::kArmJoints;
+  if (plan.home) add(MoveKind::home, *plan.home);
+  if (travels) add(MoveKind::home, home_beside(plan.pre_grasp));
   add(MoveKind::pre_grasp, plan.pre_grasp);
   for (const Joints& q : plan.approach) add(MoveKind::approach, q);
   add(MoveKind::grasp, plan.path.front(), GripperAction::close);
   for (std::size_t i = 1; i + 1 < plan.path.size(); ++i) add(MoveKind::carry, plan.path[i]);
   add(MoveKind::release, plan.path.back(), GripperAction::open);
   for (const Joints& q : plan.retreat) add(MoveKind::retreat, q);
-  if (plan.home) add(MoveKind::home, home_beside(plan.retreat.back()));
+  if (travels) add(MoveKind::home, home_beside(plan.retreat.back()));
+  if (plan.home) add(MoveKind::home, *plan.home);
 
   for (std::size_t k = 0; k < motion.moves.size(); ++k) {
     if (!finite(motion.moves[k].q))
@@ -143,9 +145,12 @@ void check_motion(const Motion& motion) {
   // retreat+, [home]. Each kind's rank must not decrease, and the once-only kinds must not
   // repeat; the closing home ranks last.
   const bool homed = moves.front().kind == MoveKind::home;
+  int counts[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int previous_rank = -1;
+  // A robot on a rail has two homes at each end: home, then home beside the job (motion.hpp).
   auto rank = [&](std::size_t k, MoveKind kind) {
     switch (kind) {
-      case MoveKind::home: return k == 0 ? 0 : 7;
+      case MoveKind::home: return k == 0 || (previous_rank == 0 && k == 1) ? 0 : 7;
       case MoveKind::pre_grasp: return 1;
       case MoveKind::approach: return 2;
       case MoveKind::grasp: return 3;
@@ -155,8 +160,6 @@ void check_motion(const Motion& motion) {
     }
     return -1;
   };
-  int counts[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int previous_rank = -1;
   for (std::size_t k = 0; k < moves.size(); ++k) {
     const Move& move = moves[k];
     const int r = rank(k, move.kind);
@@ -172,9 +175,9 @@ void check_motion(const Motion& motion) {
     previous_rank = r;
     ++counts[r];
     const bool once = move.kind == MoveKind::pre_grasp || move.kind == MoveKind::grasp ||
-                      move.kind == MoveKind::release || move.kind == MoveKind::home;
-    if (once && counts[r] > 1)
-      throw ExportError("motion: " + describe(k, move) + " is the second of its kind");
+                      move.kind == MoveKind::release;
+    if ((once && counts[r] > 1) || (move.kind == MoveKind::home && counts[r] > 2))
+      throw ExportError("motion: " + describe(k, move) + " is the " + (once ? "second" : "third") + " of its kind");
 
     const GripperAction expected = move.kind == MoveKind::grasp     ? GripperAction::close
                                    : move.kind == MoveKind::release ? GripperAction::open
@@ -202,7 +205,7 @@ void check_motion(const Motion& motion) {
   if (counts[3] != 1) throw ExportError("motion: there is no grasp move");
   if (counts[5] != 1) throw ExportError("motion: there is no release move");
   if (counts[6] < 1) throw ExportError("motion: there is no retreat move after the release");
-  if (homed != (counts[7] == 1))
+  if (homed != (counts[7] >= 1) || counts[0] != counts[7])
     throw ExportError("motion: a job that starts at home ends there, and only then");
 }
 

@@ -10,6 +10,9 @@
 //   move, so that the job starts and ends where the cell expects the robot. The programs move
 //   there at the programmed speed; the ROS trajectory and the CSV start there at t = 0 (the
 //   caller must bring the robot to it first).
+// - home on a rail: the carriage travels with the arm folded, so the job starts with home (the
+//   carriage at home) then home beside the grasp (the carriage where the job starts), and ends
+//   with home beside the release then home.
 // - pre_grasp: exactly one, the first move without a home: the grasp pose retracted along the
 //   approach axis. Without a home the robot gets there from wherever it stands, the ROS
 //   trajectory and the CSV start there at t = 0.

@@ -107,7 +107,7 @@ struct ApproachSettings {
 struct CarriageSettings {
   bool free = false;    ///< chosen per waypoint (free) or standing at locked_m
   double locked_m = 0;  ///< the carriage's position when locked (m)
-  double step_m = 0.100;            ///< free: the spacing of the positions searched (m, > 0)
+  double step_m = 0.200;            ///< free: the spacing of the positions searched (m, > 0)
   double metres_per_radian = 1.0;   ///< free: carriage travel counted as one radian in O1 (m, > 0)
   double max_step_m = 0.010;        ///< free: the largest carriage motion between checked states (m, > 0)
 };
