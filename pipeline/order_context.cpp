@@ -109,6 +109,27 @@ OrderContext load_order_context(const std::filesystem::path& file, const std::fi
       throw InputError(origin.where, origin.path, e.what());
     }
   }
+  const parse::CarriageSettings& carriage = context.order.carriage;
+  const frame::Origin& carriage_at = context.order.carriage_origin;
+  if (const auto& rail = context.cell->rail()) {
+    if (!carriage.free && !(carriage.locked_m >= rail->lower_m && carriage.locked_m <= rail->upper_m)) {
+      std::ostringstream message;
+      message << "the carriage is locked at " << carriage.locked_m * 1000.0 << " mm, outside the travel ["
+              << rail->lower_m * 1000.0 << ", " << rail->upper_m * 1000.0 << "] mm of the rail of cell "
+              << context.cell->id();
+      throw InputError(carriage_at.where, carriage_at.path, message.str());
+    }
+    for (std::size_t i = 0; i < context.order.export_formats.size() && carriage.free; ++i) {
+      if (context.order.export_formats[i] != "urscript") continue;
+      const frame::Origin& origin = context.order.export_origins[i];
+      throw InputError(origin.where, origin.path,
+                       "urscript cannot carry a free carriage: a UR controller drives no rail; lock the carriage "
+                       "(carriage: {locked_mm: …}) or export another format");
+    }
+  } else if (carriage.free || carriage.locked_m != 0) {
+    throw InputError(carriage_at.where, carriage_at.path,
+                     "cell " + context.cell->id() + " has no rail, so its robot's mount cannot travel; leave carriage out");
+  }
   if (const auto& range = context.robot->gripper_pipe_range()) {
     std::ostringstream sections;
     bool any = false;

@@ -182,6 +182,8 @@ exporter::ProgramInfo program_info(const OrderContext& context, const frame::Gri
   info.pipegrasp_version = PIPEGRASP_VERSION;
   info.input_hash = input_hash;
   info.payload_mass_kg = problem.pipe().total_mass_kg();
+  if (context.cell->rail() && !context.order.carriage.free)
+    info.locked_carriage = exporter::ProgramInfo::LockedCarriage{context.cell->rail()->name, context.order.carriage.locked_m};
   const Eigen::Isometry3d pipe_T_tcp = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
   info.payload_cog_tcp_m = pipe_T_tcp.inverse() * problem.pipe().centre_of_mass_m();
   return info;

@@ -43,7 +43,9 @@ std::vector<ExportedFile> write_krl(const Job& job) {
     for (std::size_t i = 0; i < job.controller[k].size(); ++i)
       dat +=
           (i ? ",A" : "A") + std::to_string(i + 1) + " " + fixed(degrees(job.controller[k][i]), 6);
-    dat += ",E1 0.0,E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}\n";
+    // A rail is the first external axis, E1, in mm.
+    const std::optional<double> rail = carriage_m(job, k);
+    dat += ",E1 " + (rail ? fixed(*rail * 1000.0, 3) : std::string("0.0")) + ",E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}\n";
   }
   dat += "ENDDAT\n";
 

@@ -152,6 +152,18 @@ std::vector<ExportedFile> export_program(const kinematics::Robot& robot, const M
     throw ExportError(label + " export: the payload's mass or centre of gravity is not finite and non-negative");
   check_motion(motion);
   const bool vendor_format = format->vendor.has_value();
+  if (robot.rail() && vendor_format && robot.controller().vendor == Vendor::ur)
+    throw ExportError(label + " export: a UR controller drives no rail, so it cannot run a job whose carriage moves; "
+                      "lock the carriage (carriage: {locked_mm: …})");
+  if (robot.rail()) {
+    const auto& travel = robot.rail()->limit;
+    for (std::size_t k = 0; k < motion.moves.size(); ++k) {
+      const double s_m = motion.moves[k].q[kArmJoints];
+      if (!(s_m >= travel.lower && s_m <= travel.upper))
+        throw ExportError(label + " export: move " + std::to_string(k) + " puts the carriage at " +
+                          detail::fixed(s_m * 1000.0, 3) + " mm, outside the rail's travel");
+    }
+  }
 
   const ControllerConvention& conv = robot.controller();
   detail::Job job{robot, motion, program_name, info, {}};

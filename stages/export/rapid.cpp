@@ -69,7 +69,9 @@ std::vector<ExportedFile> write_rapid(const Job& job) {
     out += "  LOCAL CONST jointtarget " + target(k) + ":=[[";
     for (std::size_t i = 0; i < job.controller[k].size(); ++i)
       out += (i ? "," : "") + fixed(degrees(job.controller[k][i]), 6);
-    out += "],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];\n";
+    // A rail is the first external axis, eax_a, in mm; the others are not connected (9E9).
+    const std::optional<double> rail = carriage_m(job, k);
+    out += "],[" + (rail ? fixed(*rail * 1000.0, 3) : std::string("9E+09")) + ",9E+09,9E+09,9E+09,9E+09,9E+09]];\n";
   }
   out += "  PROC " + job.name + "_run()\n";
   // VelSet scales the programmed speed vmax to the speed fraction; AccSet takes 20 % at least.

@@ -16,6 +16,7 @@ namespace {
 struct Sample {
   double time_s;
   const kinematics::Joints* q;
+  std::size_t move;  ///< index of the move it belongs to
   bool closed;  ///< gripper state while moving into (or holding at) this sample
   std::string note;
 };
@@ -27,10 +28,10 @@ std::vector<Sample> samples(const Job& job) {
     const Move& move = job.motion.moves[k];
     const std::string label =
         "move " + std::to_string(k) + ": " + std::string(to_string(move.kind));
-    out.push_back({move.time_from_start_s, &move.q, closed, label});
+    out.push_back({move.time_from_start_s, &move.q, k, closed, label});
     if (move.gripper_after != GripperAction::none) {
       closed = move.gripper_after == GripperAction::close;
-      out.push_back({move.time_from_start_s + move.hold_s, &move.q, closed,
+      out.push_back({move.time_from_start_s + move.hold_s, &move.q, k, closed,
                      label + ", holding while the gripper " + (closed ? "closes" : "opens")});
     }
   }
@@ -51,16 +52,19 @@ std::string joint_trajectory_yaml(const Job& job, bool ros1) {
   out += "header:\n";
   if (ros1) out += "  seq: 0\n";
   out += "  stamp: {" + sec + ": 0, " + nanosec + ": 0}\n  frame_id: \"\"\n";
+  // A rail is the last joint (m), also when its carriage stands still.
+  const std::optional<std::string> rail = carriage_joint_name(job);
   out += "joint_names: [";
-  for (std::size_t i = 0; i < job.robot.joints().size(); ++i)
+  for (std::size_t i = 0; i < kinematics::kArmJoints; ++i)
     out += (i ? ", " : "") + std::string("\"") + job.robot.joints()[i].name + "\"";
+  if (rail) out += ", \"" + *rail + "\"";
   out += "]\npoints:\n";
   for (const Sample& sample : samples(job)) {
     const auto ns = static_cast<std::int64_t>(std::llround(sample.time_s * 1e9));
     out += "  # " + sample.note + "\n";
     out += "  - positions: [";
-    for (std::size_t i = 0; i < sample.q->size(); ++i)
-      out += (i ? ", " : "") + fixed((*sample.q)[i], 9);
+    for (std::size_t i = 0; i < kinematics::kArmJoints; ++i) out += (i ? ", " : "") + fixed((*sample.q)[i], 9);
+    if (rail) out += ", " + fixed(*carriage_m(job, sample.move), 9);
     out += "]\n    time_from_start: {" + sec + ": " + std::to_string(ns / 1'000'000'000) + ", " + nanosec + ": " +
            std::to_string(ns % 1'000'000'000) + "}\n";
   }
@@ -80,10 +84,12 @@ std::vector<ExportedFile> write_ros1(const Job& job) {
 std::vector<ExportedFile> write_csv(const Job& job) {
   std::string out;
   for (const std::string& line : header_lines(job, "CSV joint trajectory")) out += "# " + line + "\n";
-  out += "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper\n";
+  const bool rail = carriage_joint_name(job).has_value();
+  out += std::string("time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,") + (rail ? "carriage_m," : "") + "gripper\n";
   for (const Sample& sample : samples(job)) {
     out += fixed(sample.time_s, 6);
-    for (double q : *sample.q) out += "," + fixed(q, 9);
+    for (std::size_t i = 0; i < kinematics::kArmJoints; ++i) out += "," + fixed((*sample.q)[i], 9);
+    if (rail) out += "," + fixed(*carriage_m(job, sample.move), 9);
     out += sample.closed ? ",1\n" : ",0\n";
   }
   return {ExportedFile{job.name + ".csv", std::move(out)}};

@@ -24,6 +24,18 @@ std::string fixed(double value, int decimals) {
   return text;
 }
 
+std::optional<double> carriage_m(const Job& job, std::size_t k) {
+  if (job.robot.rail()) return job.motion.moves[k].q[kinematics::kArmJoints];
+  if (job.info.locked_carriage) return job.info.locked_carriage->position_m;
+  return std::nullopt;
+}
+
+std::optional<std::string> carriage_joint_name(const Job& job) {
+  if (job.robot.rail()) return job.robot.rail()->name;
+  if (job.info.locked_carriage) return job.info.locked_carriage->joint_name;
+  return std::nullopt;
+}
+
 int percent(double fraction, int low, int high) {
   return std::clamp(static_cast<int>(std::lround(100.0 * fraction)), low, high);
 }

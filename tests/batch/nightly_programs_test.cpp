@@ -74,7 +74,7 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
   // jobs/nightly/invalid-order.yaml breaks the schema on purpose.
   ASSERT_EQ(status_, 2) << read_file(out_.string() + ".stderr");
 
-  std::set<std::string> robots_with_feasible_order, vendor_formats_read;
+  std::set<std::string> robots_with_feasible_order, vendor_formats_read, carriage_travels;
   int orders_read = 0;
   for (const auto& entry : fs::directory_iterator(out_)) {
     const fs::path result_file = entry.path() / "result.json";
@@ -102,7 +102,10 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
       bool found = false;
       for (; next_move < reference.moves.size() && !found; ++next_move) {
         found = true;
-        for (std::size_t j = 0; j < q.size(); ++j) found = found && std::abs(reference.moves[next_move].angles[j] - q[j]) <= 1e-9;
+        for (std::size_t j = 0; j < 6; ++j) found = found && std::abs(reference.moves[next_move].angles[j] - q[j]) <= 1e-9;
+        if (q.size() > 6) {  // a free carriage: the CSV's carriage column
+          found = found && reference.moves[next_move].carriage && std::abs(*reference.moves[next_move].carriage - q[6]) <= 1e-9;
+        }
       }
       EXPECT_TRUE(found) << "a waypoint's configuration is not among the CSV's moves";
     }
@@ -130,6 +133,17 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
                            (vendor ? convention.sign[j] : 1.0);
           EXPECT_NEAR(q, reference.moves[k].angles[j], tolerance) << "move " << k << " joint " << j;
         }
+        // A rail's carriage (m in the CSV and ROS, mm in RAPID and KRL) wherever the CSV has one.
+        const auto& carriage = reference.moves[k].carriage;
+        if (format == "urscript") continue;
+        if (!carriage) {
+          if (format == "krl") EXPECT_EQ(program.moves[k].carriage, 0.0) << "move " << k;
+          else EXPECT_FALSE(program.moves[k].carriage) << "move " << k;
+          continue;
+        }
+        ASSERT_TRUE(program.moves[k].carriage) << "move " << k << " has no carriage";
+        EXPECT_NEAR(*program.moves[k].carriage * (vendor ? 1e-3 : 1.0), *carriage, 1e-9) << "move " << k;
+        if (*carriage != reference.moves.front().carriage.value()) carriage_travels.insert(format);
       }
       if (format == "rapid") {
         EXPECT_EQ(program.signal, robot.controller().gripper_signal);
@@ -141,6 +155,8 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
   }
   EXPECT_GE(orders_read, 3);
   EXPECT_EQ(vendor_formats_read, (std::set<std::string>{"krl", "rapid", "urscript"}));
+  // The transfer order's programs carry the rail's axis, and it moves.
+  EXPECT_EQ(carriage_travels, (std::set<std::string>{"rapid", "ros"}));
   std::set<std::string> shipped;
   for (const auto& entry : fs::directory_iterator(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "robots")) {
     if (entry.path().extension() == ".yaml") shipped.insert(entry.path().filename().string());

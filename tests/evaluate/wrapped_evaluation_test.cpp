@@ -117,5 +117,44 @@ TEST(WrappedSearch, SameResultsAsCheckingEveryVariantOnTheAbb) {
   EXPECT_GT(tally.infeasible, 100);
 }
 
+// A free carriage (jobs/nightly/pipe1-transfer.yaml): a layer holds the arm's solutions at every
+// carriage position in reach, the wrapped search groups them by position.
+TEST(WrappedSearch, SameResultsAsCheckingEveryVariantWithAFreeCarriage) {
+  const Tally tally = compare("jobs/nightly/pipe1-transfer.yaml", 12, 6, 22);
+  EXPECT_GT(tally.infeasible + tally.feasible, 0);
+}
+
+// The transfer order needs the rail: its optimum (recorded in jobs/benchmark/known_optima.yaml)
+// is feasible with the carriage free, and out of reach with it locked where the robot_mount is.
+TEST(Rail, TheTransferNeedsTheCarriageToTravel) {
+  Pipe1 transfer("jobs/nightly/pipe1-transfer.yaml");
+  ASSERT_TRUE(transfer.order.carriage.free);
+  const frame::GridGrasp optimum{0, 8, 13, 0};  // S1:80:-50:0 on the 10 mm × 10° grid
+  ASSERT_EQ(transfer.problem->grid().label(transfer.problem->pipe(), optimum), "S1:80:-50:0");
+  EvaluationWorkspace free_workspace(*transfer.problem);
+  GraspReport report;
+  const Evaluation free = evaluate(*transfer.problem, free_workspace, optimum, {}, &report);
+  ASSERT_TRUE(free.score.feasible());
+  double lowest = 1e9, highest = -1e9;
+  for (const auto& waypoint : report.waypoints) {
+    ASSERT_EQ(waypoint.joints.size(), 7u);
+    lowest = std::min(lowest, waypoint.joints[6]);
+    highest = std::max(highest, waypoint.joints[6]);
+  }
+  EXPECT_GE(highest - lowest, 1.0) << "the carriage travels with the pipe";
+
+  ProblemSettings locked = transfer.problem->settings();
+  locked.carriage = parse::CarriageSettings{};
+  const Problem at_mount(locked, *transfer.robot, *transfer.cell);
+  EXPECT_EQ(at_mount.robot().joint_count(), 6u);
+  EvaluationWorkspace locked_workspace(at_mount);
+  const Evaluation stuck = evaluate(at_mount, locked_workspace, optimum);
+  EXPECT_FALSE(stuck.score.feasible());
+  // No grasp of the grid at all: every one has a waypoint out of reach of the locked mount.
+  for (std::uint64_t k = 0; k < at_mount.grid().size(); k += 7) {
+    EXPECT_EQ(lower_bound(at_mount, locked_workspace, at_mount.grid().at(k)), GraspScore::kInfinityCost) << k;
+  }
+}
+
 }  // namespace
 }  // namespace pipegrasp::evaluate

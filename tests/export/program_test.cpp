@@ -506,3 +506,110 @@ TEST(ExportDeterminism, NoNegativeZero) {
 
 }  // namespace
 }  // namespace pipegrasp::exporter::test
+
+namespace pipegrasp::exporter::test {
+namespace {
+
+// The known motion on a rail: the carriage travels 0.5 m by the release, and home (arm at its
+// home pose, carriage at 0) comes twice at each end, the carriage travelling between them.
+Motion rail_motion(const Robot& on_rail) {
+  MotionPlan plan;
+  const Motion arm = known_motion(robot(on_rail.name()), {}, true);
+  auto with_carriage = [](const Joints& q, double carriage_m) {
+    Joints x(7);
+    for (std::size_t j = 0; j < 6; ++j) x[j] = q[j];
+    x[6] = carriage_m;
+    return x;
+  };
+  std::size_t carry = 0;
+  for (const Move& move : arm.moves) {
+    const double s = 0.1 * static_cast<double>(carry);
+    switch (move.kind) {
+      case MoveKind::home: plan.home = with_carriage(move.q, 0.0); break;
+      case MoveKind::pre_grasp: plan.pre_grasp = with_carriage(move.q, 0.1); break;
+      case MoveKind::approach: plan.approach.push_back(with_carriage(move.q, 0.1)); break;
+      case MoveKind::grasp:
+      case MoveKind::carry:
+      case MoveKind::release: plan.path.push_back(with_carriage(move.q, 0.1 + s)); ++carry; break;
+      case MoveKind::retreat: plan.retreat.push_back(with_carriage(move.q, 0.5)); break;
+    }
+  }
+  return build_motion(on_rail, plan);
+}
+
+Robot on_rail(const std::string& name) {
+  kinematics::LinearAxis axis;
+  axis.name = "fiab_rail";
+  axis.limit = {-1.0, 2.0, 1.0};
+  axis.max_acceleration_m_s2 = 2.0;
+  return robot(name).on_rail(axis);
+}
+
+TEST(RailPrograms, EveryFormatCarriesTheCarriageAndTheReadersAgree) {
+  for (const std::string name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+    SCOPED_TRACE(name);
+    const Robot robot = on_rail(name);
+    const Motion motion = rail_motion(robot);
+    ASSERT_EQ(motion.moves[0].kind, MoveKind::home);
+    ASSERT_EQ(motion.moves[1].kind, MoveKind::home);
+    EXPECT_EQ(motion.moves[1].q[6], 0.1);  // home beside the pre-grasp
+    EXPECT_EQ(motion.moves.back().q[6], 0.0);
+    EXPECT_EQ(motion.moves[motion.moves.size() - 2].q[6], 0.5);
+    const bool abb = name == "abb_irb2400_10";
+    std::map<std::string, ReadProgram> read;
+    if (abb) {
+      read["rapid"] = read_rapid(export_program(robot, motion, "rapid", kInfo)[0].contents);
+    } else {
+      const auto files = export_program(robot, motion, "krl", kInfo);
+      read["krl"] = read_krl(files[0].contents, files[1].contents);
+    }
+    const std::string ros = export_program(robot, motion, "ros", kInfo)[0].contents;
+    read["ros"] = read_ros(ros);
+    read["csv"] = read_csv(export_program(robot, motion, "csv", kInfo)[0].contents);
+    EXPECT_EQ(read["ros"].joint_names.back(), "fiab_rail");
+    for (const auto& [format, program] : read) {
+      SCOPED_TRACE(format);
+      const double scale = format == "rapid" || format == "krl" ? 1e-3 : 1.0;
+      ASSERT_EQ(program.moves.size(), motion.moves.size());
+      for (std::size_t k = 0; k < motion.moves.size(); ++k) {
+        ASSERT_TRUE(program.moves[k].carriage) << "move " << k;
+        EXPECT_NEAR(*program.moves[k].carriage * scale, motion.moves[k].q[6], 1e-12) << "move " << k;
+      }
+    }
+  }
+}
+
+TEST(RailPrograms, UrscriptRefusesAMovingCarriageAndLockedCarriagesAreWrittenAsConstants) {
+  const Robot ur = on_rail("ur10e");
+  EXPECT_THROW(
+      {
+        try {
+          export_program(ur, rail_motion(ur), "urscript", kInfo);
+        } catch (const ExportError& e) {
+          EXPECT_NE(std::string(e.what()).find("drives no rail"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      ExportError);
+  // The same job on a locked carriage: six joints, the position in the program info.
+  ProgramInfo info = kInfo;
+  info.locked_carriage = ProgramInfo::LockedCarriage{"fiab_rail", 1.25};
+  const Robot& abb = robot("abb_irb2400_10");
+  const ReadProgram rapid = read_rapid(export_program(abb, known_motion(abb), "rapid", info)[0].contents);
+  for (const ReadMove& move : rapid.moves) EXPECT_EQ(move.carriage, 1250.0);
+  const ReadProgram csv = read_csv(export_program(abb, known_motion(abb), "csv", info)[0].contents);
+  for (const ReadMove& move : csv.moves) EXPECT_EQ(move.carriage, 1.25);
+  // Without a rail: no carriage anywhere but KRL's E1, which is 0.
+  const ReadProgram plain = read_rapid(export_program(abb, known_motion(abb), "rapid", kInfo)[0].contents);
+  for (const ReadMove& move : plain.moves) EXPECT_FALSE(move.carriage);
+}
+
+TEST(RailPrograms, ACarriageOutsideTheTravelIsRefused) {
+  const Robot robot = on_rail("abb_irb2400_10");
+  Motion motion = rail_motion(robot);
+  motion.moves[3].q[6] = 2.5;
+  EXPECT_THROW(export_program(robot, motion, "rapid", kInfo), ExportError);
+}
+
+}  // namespace
+}  // namespace pipegrasp::exporter::test

@@ -209,7 +209,7 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
   };
 
   // The data list first: the points the program may use.
-  std::map<std::string, std::array<double, 6>> points;
+  std::map<std::string, std::pair<std::array<double, 6>, double>> points;  // A1..A6, E1
   std::string data_name;
   {
     Where where{"krl .dat", 0};
@@ -228,10 +228,10 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
       } else if (state == 1 && std::regex_match(line, m, decl)) {
         std::array<double, 6> a{};
         for (int i = 0; i < 6; ++i) a[static_cast<std::size_t>(i)] = number(m[i + 2]);
-        for (int i = 6; i < 12; ++i) {
-          if (number(m[i + 2]) != 0.0) where.fail("external axis value not 0");
+        for (int i = 7; i < 12; ++i) {
+          if (number(m[i + 2]) != 0.0) where.fail("external axis E2..E6 value not 0");
         }
-        if (!points.emplace(m[1], a).second) where.fail("point declared twice: " + m[1].str());
+        if (!points.emplace(m[1], std::pair{a, number(m[8])}).second) where.fail("point declared twice: " + m[1].str());
       } else {
         where.fail("not a .dat statement the exporter writes: " + line);
       }
@@ -287,7 +287,8 @@ ReadProgram read_krl(const std::string& src, const std::string& dat) {
       if (!used.insert(m[1]).second) where.fail("point used twice: " + m[1].str());
       if (m[2].matched && !approximation) where.fail("C_PTP without $APO.CPTP");
       ReadMove move;
-      move.angles = found->second;
+      move.angles = found->second.first;
+      move.carriage = found->second.second;
       move.exact_stop = !m[2].matched;
       program.moves.push_back(move);
       advance_stop = false;
@@ -335,8 +336,8 @@ ReadProgram read_rapid(const std::string& text) {
   static const std::string pose = "\\[\\[" + repeat_joined(kNum, 3, ",") + "\\],\\[" + repeat_joined(kNum, 4, ",") + "\\]\\]";
   static const std::string load = "\\[" + kNum + ",\\[" + repeat_joined(kNum, 3, ",") + "\\],\\[1,0,0,0\\],0,0,0\\]";
   static const std::regex jointtarget("^\\s*LOCAL CONST jointtarget " + kName + ":=\\[\\[" +
-                                      repeat_joined(kNum, 6, ",") + "\\],\\[" +
-                                      repeat_joined("9E\\+09", 6, ",") + "\\]\\];$");
+                                      repeat_joined(kNum, 6, ",") + "\\],\\[(9E\\+09|" + kNum + ")," +
+                                      repeat_joined("9E\\+09", 5, ",") + "\\]\\];$");
   static const std::regex tooldata("^\\s*LOCAL PERS tooldata " + kName + ":=\\[TRUE," + pose + "," + load + "\\];$");
   static const std::regex loaddata("^\\s*LOCAL PERS loaddata " + kName + ":=" + load + ";$");
   static const std::regex wobjdata("^\\s*LOCAL PERS wobjdata " + kName + ":=\\[FALSE,TRUE,\"\"," + pose +
@@ -360,7 +361,7 @@ ReadProgram read_rapid(const std::string& text) {
   Where where{"rapid", 0};
   int depth = 0;  // 0 outside, 1 in MODULE, 2 in PROC
   bool seen_module = false;
-  std::map<std::string, std::array<double, 6>> targets;
+  std::map<std::string, std::pair<std::array<double, 6>, std::optional<double>>> targets;  // and eax_a
   std::map<std::string, double> tools, loads = {{"load0", 0.0}};
   std::set<std::string> wobjs;
   std::string signal;
@@ -395,7 +396,9 @@ ReadProgram read_rapid(const std::string& text) {
       if (depth != 1) where.fail("data declaration inside a routine or outside the module");
       std::array<double, 6> a{};
       for (int i = 0; i < 6; ++i) a[static_cast<std::size_t>(i)] = number(m[i + 2]);
-      if (!targets.emplace(m[1], a).second) where.fail("jointtarget declared twice");
+      std::optional<double> eax_a;
+      if (m[8] != "9E+09") eax_a = number(m[8]);
+      if (!targets.emplace(m[1], std::pair{a, eax_a}).second) where.fail("jointtarget declared twice");
     } else if (std::regex_match(line, m, tooldata)) {
       if (depth != 1) where.fail("data declaration inside a routine or outside the module");
       const double mass = number(m[9]);
@@ -451,7 +454,8 @@ ReadProgram read_rapid(const std::string& text) {
       where.line = references[k].second;
       where.fail("MoveAbsJ to an undeclared jointtarget " + references[k].first);
     }
-    program.moves[k].angles = found->second;
+    program.moves[k].angles = found->second.first;
+    program.moves[k].carriage = found->second.second;
   }
   return program;
 }
@@ -460,9 +464,9 @@ namespace {
 
 // Appends a trajectory sample, folding a repeat of the previous positions into a hold.
 // Returns true when the sample was a hold.
-bool add_sample(ReadProgram& program, const std::array<double, 6>& q, double time_s,
+bool add_sample(ReadProgram& program, const std::array<double, 6>& q, std::optional<double> carriage, double time_s,
                 const Where& where) {
-  if (!program.moves.empty() && program.moves.back().angles == q) {
+  if (!program.moves.empty() && program.moves.back().angles == q && program.moves.back().carriage == carriage) {
     ReadMove& last = program.moves.back();
     if (last.hold_s > 0.0) where.fail("second hold point");
     last.hold_s = time_s - last.time_s;
@@ -470,6 +474,7 @@ bool add_sample(ReadProgram& program, const std::array<double, 6>& q, double tim
   }
   ReadMove move;
   move.angles = q;
+  move.carriage = carriage;
   move.time_s = time_s;
   program.moves.push_back(move);
   return false;
@@ -501,7 +506,8 @@ ReadProgram read_ros(const std::string& text, bool ros1) {
   ReadProgram program;
   for (const auto& name : root["joint_names"])
     program.joint_names.push_back(name.as<std::string>());
-  if (program.joint_names.size() != 6) where.fail("joint_names needs six names");
+  const std::size_t joints = program.joint_names.size();
+  if (joints != 6 && joints != 7) where.fail("joint_names needs six names, or seven with a rail");
   double previous = -1.0;
   for (const auto& point : root["points"]) {
     ++where.line;  // counts points here
@@ -513,16 +519,19 @@ ReadProgram read_ros(const std::string& text, bool ros1) {
     const double t = static_cast<double>(secs) + static_cast<double>(nsecs) * 1e-9;
     if (!(t > previous)) where.fail("time_from_start does not increase");
     previous = t;
-    if (point["positions"].size() != 6) where.fail("positions needs six values");
+    if (point["positions"].size() != joints) where.fail("positions needs a value per joint name");
     std::array<double, 6> q{};
     for (std::size_t i = 0; i < 6; ++i) q[i] = point["positions"][i].as<double>();
-    add_sample(program, q, t, where);
+    std::optional<double> carriage;
+    if (joints == 7) carriage = point["positions"][6].as<double>();
+    add_sample(program, q, carriage, t, where);
   }
   return program;
 }
 
 ReadProgram read_csv(const std::string& text) {
   static const std::regex row("^" + repeat_joined(kNum, 7, ",") + ",([01])$");
+  static const std::regex rail_row("^" + repeat_joined(kNum, 8, ",") + ",([01])$");
   Where where{"csv", 0};
   ReadProgram program;
   auto lines = lines_of(text, where.file);
@@ -530,21 +539,25 @@ ReadProgram read_csv(const std::string& text) {
   while (comments < lines.size() && lines[comments].rfind("# ", 0) == 0) ++comments;
   lines.erase(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(comments));
   where.line = comments;
-  if (lines.empty() || lines[0] != "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper")
-    where.fail("wrong header");
+  if (lines.empty()) where.fail("wrong header");
+  const bool rail = lines[0] == "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,carriage_m,gripper";
+  if (!rail && lines[0] != "time_s,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,gripper") where.fail("wrong header");
   int state = -1;
   double previous = -1.0;
   for (std::size_t n = 1; n < lines.size(); ++n) {
     where.line = comments + n + 1;
     std::smatch m;
-    if (!std::regex_match(lines[n], m, row)) where.fail("not a row of 8 numbers: " + lines[n]);
+    if (!std::regex_match(lines[n], m, rail ? rail_row : row))
+      where.fail(std::string("not a row of ") + (rail ? "9" : "8") + " numbers: " + lines[n]);
     const double t = number(m[1]);
     if (!(t > previous)) where.fail("time does not increase");
     previous = t;
     std::array<double, 6> q{};
     for (int i = 0; i < 6; ++i) q[static_cast<std::size_t>(i)] = number(m[i + 2]);
-    const int gripper = std::stoi(m[8]);
-    const bool held = add_sample(program, q, t, where);
+    std::optional<double> carriage;
+    if (rail) carriage = number(m[8]);
+    const int gripper = std::stoi(m[rail ? 9 : 8]);
+    const bool held = add_sample(program, q, carriage, t, where);
     if (state < 0) {
       program.initial_gripper = gripper;
     } else if (gripper != state) {

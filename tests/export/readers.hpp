@@ -21,6 +21,9 @@ namespace pipegrasp::exporter::test {
 
 struct ReadMove {
   std::array<double, 6> angles{};  ///< as written: rad (URScript, ROS, CSV) or deg (KRL, RAPID)
+  /// A rail's carriage as written: mm (RAPID eax_a, KRL E1), m (ROS's seventh joint, CSV's
+  /// carriage_m); nothing where the program has none (RAPID 9E+09). KRL always has E1.
+  std::optional<double> carriage;
   bool exact_stop = true;          ///< no blending into the next move
   int gripper_after = -1;          ///< −1 none, 1 closes, 0 opens (after the robot stopped)
   double hold_s = 0.0;             ///< wait after the gripper event / hold point
@@ -55,9 +58,10 @@ ReadProgram read_krl(const std::string& src, const std::string& dat);
 ReadProgram read_rapid(const std::string& text);
 /// Parses with yaml-cpp and checks the trajectory_msgs/JointTrajectory fields, ROS 2's
 /// (stamp {sec, nanosec}, no seq) or with `ros1` ROS 1's (seq, {secs, nsecs}). A point with the
-/// same positions as the previous one is a hold: it becomes that move's hold_s.
+/// same positions as the previous one is a hold: it becomes that move's hold_s. Six joints, or
+/// seven when the last is a rail's carriage.
 ReadProgram read_ros(const std::string& text, bool ros1 = false);
-/// '#' comment lines, then the header `time_s,q1_rad,…,q6_rad,gripper`; a row with the previous row's positions is a hold,
+/// '#' comment lines, then the header `time_s,q1_rad,…,q6_rad[,carriage_m],gripper`; a row with the previous row's positions is a hold,
 /// and the gripper may change only on such a row.
 ReadProgram read_csv(const std::string& text);
 

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the export stage: what the five writers share. Not part of the public API.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct Job {
   /// controller[k][i] = sign_i · q_i + offset_i of move k (rad).
   std::vector<kinematics::Joints> controller;
 };
+
+/// The rail's carriage at move k (m): joint 6 on a free rail, the locked position otherwise;
+/// nothing without a rail.
+std::optional<double> carriage_m(const Job& job, std::size_t k);
+/// The rail's joint name, when there is a rail.
+std::optional<std::string> carriage_joint_name(const Job& job);
 
 /// `value` with exactly `decimals` decimals, '.' as the separator whatever the locale, and no
 /// "-0.000" (a value that rounds to zero is written without a sign).
