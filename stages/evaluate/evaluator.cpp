@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -540,6 +541,38 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
         s.path_workspace, s.path);
   }
   return path + position_cost_of(s, g);
+}
+
+ObjectiveVector objective_lower_bounds(const Problem& problem, EvaluationWorkspace& workspace,
+                                      const frame::GridGrasp& g) {
+  State& s = detail::WorkspaceAccess::state(workspace);
+  const std::size_t n = problem.waypoint_count();
+  ObjectiveVector bounds;
+  bounds.value.fill(GraspScore::kInfinityCost);
+  if (!problem.gripper_fits(g.section)) return bounds;
+  fill_poses(s, g, nullptr);
+  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
+  if (s.ik.count == 0) return bounds;
+  if (solve_all_ik(s, true) > 0) return bounds;
+  // O1 alone: no vertex costs, weight 1 (exact: 1·x = x). Every path's left-to-right sum, as
+  // finish_feasible adds it, is at least the forward pass's minimum.
+  s.branch_cost.assign(s.wrapped.branch_begin(n), 0.0);
+  bounds[Objective::joint_motion] = shortest_wrapped_path(s.wrapped, s.branch_cost, 1.0, s.wrapped_workspace, s.path, 0);
+  // Vertex terms are separable along a path: the least per layer, summed in waypoint order.
+  for_each_objective_of<TermKind::vertex>([&](Objective k) { bounds[k] = 0; });
+  for (std::size_t i = 1; i < n; ++i) {
+    ObjectiveVector least;
+    least.value.fill(std::numeric_limits<double>::infinity());
+    for (int v = 0; v < s.layer_begin[i + 1] - s.layer_begin[i]; ++v) {
+      const ObjectiveVector terms = vertex_terms_at(s, vertex_q(s, i, v), s.direction[i]);
+      for_each_objective_of<TermKind::vertex>([&](Objective k) { least[k] = std::min(least[k], terms[k]); });
+    }
+    for_each_objective_of<TermKind::vertex>([&](Objective k) { bounds[k] += least[k]; });
+  }
+  const frame::Grasp grasp = problem.grid().grasp(g);
+  const PositionInput position = position_input(problem.deformation_memo().get(grasp.section, grasp.len_m, s.fea));
+  for_each_objective_of<TermKind::position>([&](Objective k) { bounds[k] = position_total(k, position); });
+  return bounds;
 }
 
 Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,

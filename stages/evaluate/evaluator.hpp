@@ -227,6 +227,15 @@ EvaluationDetail last_detail(const EvaluationWorkspace& workspace) noexcept;
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
                    IkGraphSearch search = IkGraphSearch::wrapped);
 
+/// Lower bounds on each objective of grasp `g` (GraspScore::objectives of its evaluation), from
+/// the same IK graph as lower_bound(): an edge objective's (O1) is the cheapest path for it
+/// alone, a vertex objective's (O3) the sum over waypoints of its least term over every vertex
+/// (each turn variant at its own Jacobian, as the evaluation computes the chosen path's), a
+/// position objective's (O2) its exact value. The chosen path is one of the graph's paths and
+/// rounded addition is monotone, so a feasible grasp's value of every objective is at least its
+/// bound. All kInfinityCost when a waypoint has no IK solution.
+ObjectiveVector objective_lower_bounds(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g);
+
 /// The approach request (approach.hpp) of grasp `g` with `grasp_q` at waypoint 0 and
 /// `release_q` at the last waypoint.
 ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp& g, const kinematics::Joints& grasp_q,

@@ -1,4 +1,4 @@
-add_library(pipegrasp_optimise STATIC optimiser.cpp run.cpp neighbourhood.cpp bees.cpp ga.cpp pso.cpp exhaustive.cpp)
+add_library(pipegrasp_optimise STATIC optimiser.cpp run.cpp neighbourhood.cpp bees.cpp ga.cpp pso.cpp exhaustive.cpp pareto.cpp)
 target_link_libraries(pipegrasp_optimise
   PUBLIC pipegrasp_evaluate pipegrasp_frame pipegrasp_parse
   PRIVATE pipegrasp_warnings)

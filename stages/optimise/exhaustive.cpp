@@ -1,10 +1,10 @@
 #include "optimise/exhaustive.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numeric>
-#include <thread>
+
+#include "optimise/detail/parallel_for.hpp"
 
 namespace pipegrasp::optimise {
 namespace {
@@ -12,25 +12,7 @@ namespace {
 using evaluate::EvaluationWorkspace;
 using evaluate::GraspScore;
 
-// Runs body(workspace, i) for i in [0, count) on `threads` threads, each with its own
-// workspace; items are handed out in chunks from a shared counter. Outputs must be written
-// per item, so the result does not depend on which thread ran which item.
-template <typename Body>
-void parallel_for(const evaluate::Problem& problem, int threads, std::size_t count, Body&& body) {
-  constexpr std::size_t kChunk = 256;
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    EvaluationWorkspace workspace(problem);
-    for (std::size_t start; (start = next.fetch_add(kChunk)) < count;) {
-      for (std::size_t i = start; i < std::min(count, start + kChunk); ++i) body(workspace, i);
-    }
-  };
-  const int n = std::max(1, threads);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& thread : pool) thread.join();
-}
+using detail::parallel_for;
 
 std::uint64_t find_root(std::vector<std::uint64_t>& parent, std::uint64_t x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
