@@ -15,7 +15,7 @@ void add_run_command(CLI::App& app) {
   struct Options {
     std::string order, root, out = "out", algo, strategy, cache{cache::kDefaultCachePath};
     std::optional<std::uint32_t> seed;
-    bool single_ik = false, survey = false;
+    bool single_ik = false, survey = false, pareto = false;
     int threads = 0;
   };
   auto options = std::make_shared<Options>();
@@ -28,6 +28,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "random seed (default: the order's)");
   cmd->add_flag("--single-ik", options->single_ik, "one numeric IK solution per waypoint (paper §6.2.4)");
   cmd->add_flag("--survey", options->survey, "exhaustive: also count the feasible grasps and their regions");
+  cmd->add_flag("--pareto", options->pareto,
+                "exhaustive: also find the Pareto front of the grid over the objectives (result.json's pareto)");
   cmd->add_option("--threads", options->threads, "evaluation threads (default: all cores)");
   cmd->add_option("--out", options->out, "output directory (default: out)");
   cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");
@@ -51,6 +53,7 @@ void add_run_command(CLI::App& app) {
     run_settings.threads = threads;
     run_settings.single_ik = options->single_ik;
     run_settings.survey = options->survey;
+    run_settings.pareto = options->pareto;
     cache::MemoStore store = open_cache(options->cache);
     run_settings.store = &store;
     OrderRunOutcome outcome = run_order(context, run_settings);
@@ -64,7 +67,8 @@ void add_run_command(CLI::App& app) {
     const evaluate::GraspReport& report = outcome.report;
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     auto doc = result_json(context, best, report, run);
-    doc["input_hash"] = input_hash(context.order.file, context_key(*context.problem, options->single_ik), settings);
+    doc["input_hash"] = input_hash(context.order.file, context_key(*context.problem, options->single_ik), settings,
+                                   options->pareto);
     publish_order_outputs(file, doc.dump(2) + "\n",
                           [&] { write_order_outputs(context, best, report, doc, file.parent_path()); });
     std::cout << file.string() << ": " << doc["status"].get<std::string>() << " "

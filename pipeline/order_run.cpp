@@ -10,6 +10,7 @@
 #include "core/input_error.hpp"
 #include "optimise/exhaustive.hpp"
 #include "optimise/optimiser.hpp"
+#include "optimise/pareto.hpp"
 
 namespace pipegrasp::cli {
 namespace {
@@ -179,6 +180,39 @@ CertifiedSearch certified_search(const evaluate::Problem& problem, const OrderRu
   return search;
 }
 
+// result.json's `pareto` object: the counts and the front, each point's objectives under
+// result.json's cost keys; and whether the weighted optimum, grasp `best` with score `optimum`,
+// is one of its points (when the grid has a feasible grasp).
+nlohmann::ordered_json pareto_json(const evaluate::Problem& problem, const optimise::ParetoResult& r,
+                                   const frame::GridGrasp& best, const evaluate::GraspScore& optimum) {
+  const frame::GraspGrid& grid = problem.grid();
+  nlohmann::ordered_json doc{{"reachable", r.reachable}, {"evaluated", r.evaluated}, {"feasible", r.feasible},
+                             {"skipped", r.skipped},     {"front_size", r.front.size()}};
+  nlohmann::ordered_json front = nlohmann::ordered_json::array();
+  bool optimum_on_front = false;
+  for (const optimise::RankedGrasp& point : r.front) {
+    nlohmann::ordered_json item{{"grasp", grid.label(problem.pipe(), point.grasp)}, {"total", point.score.total}};
+    for (const evaluate::ObjectiveDefinition& objective : evaluate::kObjectives) {
+      item[std::string(objective.value_key)] = point.score.objectives[objective.objective];
+    }
+    front.push_back(std::move(item));
+    optimum_on_front = optimum_on_front || grid.index_of(point.grasp) == grid.index_of(best);
+  }
+  if (optimum.feasible()) {
+    doc["optimum_on_front"] = optimum_on_front;
+    if (!optimum_on_front) {
+      // Dominated, as it may be by rounding alone: its θ twin's O1 one unit in the last place lower.
+      for (const optimise::RankedGrasp& point : r.front) {
+        if (!optimise::dominates(point.score.objectives, optimum.objectives)) continue;
+        doc["optimum_dominated_by"] = grid.label(problem.pipe(), point.grasp);
+        break;
+      }
+    }
+  }
+  doc["front"] = std::move(front);
+  return doc;
+}
+
 }  // namespace
 
 cache::MemoStore open_cache(const std::string& option) {
@@ -280,6 +314,9 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
   if (optimiser.algorithm == "exhaustive" && settings.single_ik) {
     throw InputError({"<command line>"}, "--single-ik", "the exhaustive search certifies the multi-IK optimum only");
   }
+  if (settings.pareto && optimiser.algorithm != "exhaustive") {
+    throw InputError({"<command line>"}, "--pareto", "the Pareto front is found by the exhaustive search (--algo exhaustive)");
+  }
   OrderRunOutcome outcome;
   outcome.context_key = context_key(problem, settings.single_ik);
   outcome.deformation_context_key = deformation_context_key(problem);
@@ -324,6 +361,11 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
   }
   evaluate::EvaluationWorkspace workspace(problem);
   evaluate::evaluate(problem, workspace, outcome.best, evaluation, &outcome.report);
+  if (settings.pareto) {
+    optimise::ParetoSettings pareto;
+    pareto.threads = settings.threads;
+    run.pareto = pareto_json(problem, optimise::pareto_front(problem, pareto), outcome.best, outcome.report.score);
+  }
   outcome.deformations.computed = problem.deformation_memo().misses() - solves_before;
   if (store != nullptr && outcome.deformations.computed > 0) {
     try {
@@ -338,7 +380,8 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
 // Bump when result.json's content for the same inputs changes, so old results are redone.
 constexpr std::uint64_t kResultFormat = 2;
 
-std::string input_hash(const std::filesystem::path& order_file, const std::string& context, const parse::OptimiserSettings& s) {
+std::string input_hash(const std::filesystem::path& order_file, const std::string& context, const parse::OptimiserSettings& s,
+                       bool pareto) {
   cache::ContentHasher h;
   h.add_label("pipegrasp.batch_input").add_uint(kResultFormat);
   h.add_label("order_file").add_file(order_file);
@@ -350,6 +393,7 @@ std::string input_hash(const std::filesystem::path& order_file, const std::strin
   h.add_double(b.neighbourhood).add_double(b.shrink);
   h.add_int(s.ga.population).add_double(s.ga.mutation_rate);
   h.add_int(s.pso.population).add_double(s.pso.connectivity);
+  if (pareto) h.add_label("pareto");
   return h.hex_digest();
 }
 

@@ -81,6 +81,7 @@ struct OrderRunSettings {
   int threads = 1;                     ///< evaluation threads (≥ 1)
   bool single_ik = false;
   bool survey = false;                 ///< exhaustive only
+  bool pareto = false;                 ///< exhaustive only: also the Pareto front (RunInfo::pareto)
   cache::MemoStore* store = nullptr;   ///< null: no cache
   /// Called after every evaluation batch with the order's grasp count so far.
   std::function<void(std::uint64_t evaluations)> progress;
@@ -109,9 +110,10 @@ struct OrderRunOutcome {
 OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& settings);
 
 /// result.json's `input_hash`: a digest of the order file's contents, its evaluation context
-/// (context_key) and the effective optimiser settings. `batch` skips an order whose result has
-/// the same hash; every program carries it in its header.
+/// (context_key) and the effective optimiser settings, and whether the Pareto front was asked
+/// for (only when it was, so that other hashes stay as they were). `batch` skips an order whose
+/// result has the same hash; every program carries it in its header.
 std::string input_hash(const std::filesystem::path& order_file, const std::string& context,
-                       const parse::OptimiserSettings& settings);
+                       const parse::OptimiserSettings& settings, bool pareto = false);
 
 }  // namespace pipegrasp::cli

@@ -128,6 +128,7 @@ nlohmann::ordered_json result_json(const OrderContext& context, const frame::Gri
     doc["trace"] = std::move(trace);
   }
   if (run.exhaustive) doc["exhaustive"] = *run.exhaustive;
+  if (run.pareto) doc["pareto"] = *run.pareto;
   return doc;
 }
 

@@ -34,6 +34,7 @@ struct RunInfo {
   std::optional<int> iterations;
   std::vector<TracePoint> trace;
   std::optional<nlohmann::ordered_json> exhaustive;
+  std::optional<nlohmann::ordered_json> pareto;  ///< exhaustive with the Pareto front only
 };
 
 /// "ok", "unreachable" or "colliding", as result.json, the report and `cache show` spell them.

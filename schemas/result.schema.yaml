@@ -169,3 +169,40 @@ properties:
       feasible: {type: integer}
       feasible_share: {type: number}
       regions: {type: array, items: {type: integer}}
+  pareto:
+    description: >-
+      Written by `run --algo exhaustive --pareto`: the Pareto front of the whole grid over the
+      objectives. A grasp's objective vector is its cost's (joint_motion, deformation_mm,
+      manipulability): O1 and O3 along the one path its evaluation chooses (the cheapest
+      collision-free path for the weighted sum), O2 of its position. The front holds every
+      feasible grasp whose vector no other feasible grasp's dominates (no worse in every
+      objective, better in one; equal vectors are all kept), lowest total first. Reachable
+      grasps are either evaluated or skipped, because a front member dominated their
+      per-objective lower bounds.
+    type: object
+    additionalProperties: false
+    required: [reachable, evaluated, feasible, skipped, front_size, front]
+    properties:
+      reachable: {type: integer, minimum: 0}
+      evaluated: {type: integer, minimum: 0}
+      feasible: {type: integer, minimum: 0}
+      skipped: {type: integer, minimum: 0}
+      front_size: {type: integer, minimum: 0}
+      optimum_on_front:
+        description: "whether the weighted optimum (`grasp`) is a point of the front; absent without a feasible grasp"
+        type: boolean
+      optimum_dominated_by:
+        description: "when it is not: the first front member that dominates it (often by rounding alone, its θ twin)"
+        type: string
+      front:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [grasp, total, joint_motion, deformation_mm, manipulability]
+          properties:
+            grasp: {type: string}
+            total: {type: number}
+            joint_motion: {type: number}
+            deformation_mm: {type: number}
+            manipulability: {type: number}

@@ -68,6 +68,13 @@ TEST(Objectives, ResultSchemaHoldsEveryObjectivesValueAndWeight) {
   EXPECT_EQ(keys_of(cost["properties"]["weights"]["properties"]), table_keys(&ObjectiveDefinition::weight_key));
   const std::set<std::string> waypoint = keys_of(root["properties"]["waypoints"]["items"]["properties"]);
   for (const std::string& key : table_keys(&ObjectiveDefinition::waypoint_key)) EXPECT_TRUE(waypoint.count(key)) << key;
+  // A point of the Pareto front: its grasp, its total and every objective's value.
+  const YAML::Node point = root["properties"]["pareto"]["properties"]["front"]["items"];
+  std::set<std::string> point_keys = table_keys(&ObjectiveDefinition::value_key);
+  point_keys.insert("grasp");
+  point_keys.insert("total");
+  EXPECT_EQ(keys_of(point["properties"]), point_keys);
+  EXPECT_EQ(strings_of(point["required"]), point_keys);
 }
 
 TEST(Objectives, WeightsFromNamesOrAhpInTableOrder) {
