@@ -239,6 +239,18 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
       d.trace.push_back(t);
     }
   }
+  if (result.contains("pareto")) {
+    const auto& pareto = result["pareto"];
+    d.pareto_reachable = pareto["reachable"].get<std::uint64_t>();
+    d.pareto_front.emplace();
+    for (const auto& point : pareto["front"]) {
+      std::vector<double> values;
+      for (const evaluate::ObjectiveDefinition& objective : evaluate::kObjectives) {
+        values.push_back(point[std::string(objective.value_key)].get<double>());
+      }
+      d.pareto_front->push_back(std::move(values));
+    }
+  }
 
   // The pipe drawing: geometry, grasp and approach in the pipe frame.
   const frame::PipeFrame& pipe = problem.pipe();

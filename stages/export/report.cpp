@@ -44,52 +44,130 @@ std::vector<double> ticks(double lo, double hi, bool whole) {
   return out;
 }
 
-// A line plot with markers. The y axis starts at 0 for data that are never negative, so that a
-// small change does not look large; ticks are round numbers, whole numbers on a counted x axis.
-std::string line_plot(const std::string& id, const std::string& title, const std::string& x_label,
-                      const std::string& y_label, const Series& series, bool steps, bool whole_x) {
-  constexpr double W = 520, H = 260, L = 70, R = 20, T = 30, B = 45;
-  std::ostringstream svg;
+// Where a plot of [x0, x1] × [y0, y1] draws, in pixels.
+struct PlotArea {
+  static constexpr double W = 520, H = 260, L = 70, R = 20, T = 30, B = 45;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  double px(double x) const { return L + (x - x0) / (x1 - x0) * (W - L - R); }
+  double py(double y) const { return H - B - (y - y0) / (y1 - y0) * (H - T - B); }
+};
+
+// Opens a plot's SVG with its title.
+void begin_plot(std::ostringstream& svg, const std::string& id, const std::string& title) {
+  constexpr double W = PlotArea::W, H = PlotArea::H;
   svg << "<svg id=\"" << id << "\" class=\"plot\" width=\"" << W
       << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\">\n"
       << "<title>" << html_escape(title) << "</title>\n"
       << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" class=\"t\">" << html_escape(title) << "</text>\n";
-  if (series.x.empty()) {
-    svg << "<text x=\"" << W / 2 << "\" y=\"" << H / 2 << "\" text-anchor=\"middle\">no data</text>\n</svg>\n";
-    return svg.str();
-  }
-  double x0 = *std::min_element(series.x.begin(), series.x.end());
-  double x1 = *std::max_element(series.x.begin(), series.x.end());
-  double y0 = *std::min_element(series.y.begin(), series.y.end());
-  double y1 = *std::max_element(series.y.begin(), series.y.end());
-  if (y0 >= 0) y0 = 0;
+}
+
+// The frame, round-number ticks and axis labels of a plot of `series`, and where it draws. The y
+// axis starts at 0 for data that are never negative when `y_from_zero`, so that a small change
+// does not look large; `margin` widens both ranges by that share of their span on each side.
+PlotArea plot_axes(std::ostringstream& svg, const std::string& x_label, const std::string& y_label,
+                   const Series& series, bool whole_x, bool y_from_zero, double margin) {
+  constexpr double W = PlotArea::W, H = PlotArea::H, L = PlotArea::L, R = PlotArea::R, T = PlotArea::T,
+                   B = PlotArea::B;
+  PlotArea area;
+  double& x0 = area.x0;
+  double& x1 = area.x1;
+  double& y0 = area.y0;
+  double& y1 = area.y1;
+  x0 = *std::min_element(series.x.begin(), series.x.end());
+  x1 = *std::max_element(series.x.begin(), series.x.end());
+  y0 = *std::min_element(series.y.begin(), series.y.end());
+  y1 = *std::max_element(series.y.begin(), series.y.end());
+  if (y_from_zero && y0 >= 0) y0 = 0;
   if (x1 - x0 <= 0) { x0 -= 0.5; x1 += 0.5; }
   if (y1 - y0 <= 0) { const double pad = std::max(std::abs(y0) * 0.05, 0.5); y0 -= pad; y1 += pad; }
+  if (margin > 0) {
+    const double dx = margin * (x1 - x0), dy = margin * (y1 - y0);
+    x0 -= dx; x1 += dx; y0 -= dy; y1 += dy;
+  }
   const std::vector<double> y_ticks = ticks(y0, y1, false);
   if (!y_ticks.empty()) y1 = std::max(y1, y_ticks.back());
-  auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
-  auto py = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
   svg << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
       << "\" class=\"frame\"/>\n";
   for (const double yv : y_ticks) {
-    svg << "<text class=\"tick\" x=\"" << L - 5 << "\" y=\"" << number(py(yv) + 4, "%.2f") << "\" text-anchor=\"end\">"
+    svg << "<text class=\"tick\" x=\"" << L - 5 << "\" y=\"" << number(area.py(yv) + 4, "%.2f") << "\" text-anchor=\"end\">"
         << number(yv, "%.4g") << "</text>\n";
   }
   for (const double xv : ticks(x0, x1, whole_x)) {
-    svg << "<text class=\"tick\" x=\"" << number(px(xv), "%.2f") << "\" y=\"" << H - B + 15
+    svg << "<text class=\"tick\" x=\"" << number(area.px(xv), "%.2f") << "\" y=\"" << H - B + 15
         << "\" text-anchor=\"middle\">" << number(xv, "%.4g") << "</text>\n";
   }
   svg << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">" << html_escape(x_label)
       << "</text>\n<text x=\"14\" y=\"" << (T + H - B) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 14 "
-      << (T + H - B) / 2 << ")\">" << html_escape(y_label) << "</text>\n<polyline class=\"line\" points=\"";
+      << (T + H - B) / 2 << ")\">" << html_escape(y_label) << "</text>\n";
+  return area;
+}
+
+// A line plot with markers; the y axis starts at 0 for data that are never negative; ticks are
+// round numbers, whole numbers on a counted x axis.
+std::string line_plot(const std::string& id, const std::string& title, const std::string& x_label,
+                      const std::string& y_label, const Series& series, bool steps, bool whole_x) {
+  std::ostringstream svg;
+  begin_plot(svg, id, title);
+  if (series.x.empty()) {
+    svg << "<text x=\"" << PlotArea::W / 2 << "\" y=\"" << PlotArea::H / 2
+        << "\" text-anchor=\"middle\">no data</text>\n</svg>\n";
+    return svg.str();
+  }
+  const PlotArea area = plot_axes(svg, x_label, y_label, series, whole_x, true, 0);
+  svg << "<polyline class=\"line\" points=\"";
   for (std::size_t i = 0; i < series.x.size(); ++i) {
-    if (steps && i > 0) svg << number(px(series.x[i]), "%.2f") << ',' << number(py(series.y[i - 1]), "%.2f") << ' ';
-    svg << number(px(series.x[i]), "%.2f") << ',' << number(py(series.y[i]), "%.2f") << ' ';
+    if (steps && i > 0) svg << number(area.px(series.x[i]), "%.2f") << ',' << number(area.py(series.y[i - 1]), "%.2f") << ' ';
+    svg << number(area.px(series.x[i]), "%.2f") << ',' << number(area.py(series.y[i]), "%.2f") << ' ';
   }
   svg << "\"/>\n";
   for (std::size_t i = 0; i < series.x.size(); ++i) {
-    svg << "<circle class=\"dot\" cx=\"" << number(px(series.x[i]), "%.2f") << "\" cy=\""
-        << number(py(series.y[i]), "%.2f") << "\" r=\"3\"/>\n";
+    svg << "<circle class=\"dot\" cx=\"" << number(area.px(series.x[i]), "%.2f") << "\" cy=\""
+        << number(area.py(series.y[i]), "%.2f") << "\" r=\"3\"/>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+// The Pareto front projected onto objectives a (x) and b (y): a dot per front point and a red
+// ring at the weighted optimum, when there is one (the page's caption says so).
+std::string front_plot(const ReportData& d, std::size_t a, std::size_t b, const std::optional<std::array<double, 2>>& optimum) {
+  const ReportObjective& oa = d.objectives[a];
+  const ReportObjective& ob = d.objectives[b];
+  Series s;
+  for (const std::vector<double>& point : *d.pareto_front) {
+    s.x.push_back(point[a]);
+    s.y.push_back(point[b]);
+  }
+  if (optimum) {
+    s.x.push_back((*optimum)[0]);
+    s.y.push_back((*optimum)[1]);
+  }
+  std::ostringstream svg;
+  const std::string title = "Pareto front: " + oa.symbol + " " + oa.title + " and " + ob.symbol + " " + ob.title;
+  begin_plot(svg, "plot-pareto-" + oa.key + "-" + ob.key, title);
+  if (s.x.empty()) {
+    svg << "<text x=\"" << PlotArea::W / 2 << "\" y=\"" << PlotArea::H / 2
+        << "\" text-anchor=\"middle\">no feasible grasp</text>\n</svg>\n";
+    return svg.str();
+  }
+  // The title names the objectives; the axes give symbol and unit (a y label must fit the height).
+  const PlotArea area = plot_axes(svg, oa.symbol + " (" + oa.unit + ")", ob.symbol + " (" + ob.unit + ")", s, false,
+                                  false, 0.04);
+  auto dot = [&](double x, double y) {
+    svg << "<circle class=\"front\" fill=\"#1f6feb\" opacity=\"0.6\" cx=\"" << number(x, "%.2f") << "\" cy=\""
+        << number(y, "%.2f") << "\" r=\"2\"/>";
+  };
+  auto ring = [&](double x, double y) {
+    svg << "<circle class=\"optimum\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" cx=\"" << number(x, "%.2f")
+        << "\" cy=\"" << number(y, "%.2f") << "\" r=\"6\"/>";
+  };
+  for (std::size_t i = 0; i < d.pareto_front->size(); ++i) {
+    dot(area.px(s.x[i]), area.py(s.y[i]));
+    svg << '\n';
+  }
+  if (optimum) {
+    ring(area.px((*optimum)[0]), area.py((*optimum)[1]));
+    svg << '\n';
   }
   svg << "</svg>\n";
   return svg.str();
@@ -471,6 +549,23 @@ std::string render_report_html(const ReportData& d) {
     }
   }
   h << "</div>\n";
+  if (d.pareto_front) {
+    h << "<h2>Pareto front</h2>\n<p id=\"pareto-summary\">" << d.pareto_front->size()
+      << " grasps of the grid are non-dominated over (";
+    for (std::size_t k = 0; k < d.objectives.size(); ++k) h << (k ? ", " : "") << html_escape(d.objectives[k].symbol);
+    h << "), among " << d.pareto_reachable
+      << " reachable grasps; each point is a grasp's objective values along the path its evaluation chooses for the "
+         "weighted sum, projected onto two objectives (points that look dominated here are better in the third). "
+         "Red ring: the weighted optimum.</p>\n<div id=\"pareto\">\n";
+    std::optional<std::array<double, 2>> optimum;
+    for (std::size_t a = 0; a < d.objectives.size(); ++a) {
+      for (std::size_t b = a + 1; b < d.objectives.size(); ++b) {
+        if (feasible) optimum = std::array<double, 2>{d.objectives[a].value, d.objectives[b].value};
+        h << front_plot(d, a, b, optimum);
+      }
+    }
+    h << "</div>\n";
+  }
 
   const double scale = sag_scale(d.pipe);
   h << "<h2>Pipe and grasp (pipe frame)</h2>\n<p>Copper: the pipe at rest; black dot: the grasp point; green arrow: "

@@ -8,7 +8,8 @@
 // approach or retreat); a table per waypoint (status, IK solutions, deformation,
 // manipulability, joints); SVG plots of the best cost against the number of evaluations (when
 // the run has a trace), of the deformation and of the manipulability per waypoint (feasible
-// grasps); and the pipe in three orthographic views of the pipe frame (top x–y, front x–z,
+// grasps), of the Pareto front projected on each pair of objectives with the weighted optimum
+// marked (when the run found the front); and the pipe in three orthographic views of the pipe frame (top x–y, front x–z,
 // side y–z) with the grasp point, the gripper's approach direction and the sagged shape,
 // exaggerated by a factor the page states; and a WebGL view (three.js) of the cell, the robot,
 // the gripper and the pipe playing the job frame by frame, with a slider and orbit controls.
@@ -121,6 +122,10 @@ struct ReportData {
   double approach_distance_mm = 0;
   bool approach_checked = true;
   std::vector<ReportTracePoint> trace;
+  /// The Pareto front (exhaustive search with --pareto): each point's objective values,
+  /// parallel to `objectives`; absent without one.
+  std::optional<std::vector<std::vector<double>>> pareto_front;
+  std::uint64_t pareto_reachable = 0;  ///< the reachable grasps the front was found among
   ReportPipe pipe;
   std::vector<std::string> program_files;  ///< files written next to the report, by name
   ReportScene scene;
