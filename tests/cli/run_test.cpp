@@ -20,6 +20,12 @@ namespace fs = std::filesystem;
 
 using pipegrasp::cli_test::read_file;
 
+std::size_t count(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++n;
+  return n;
+}
+
 class Run : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -91,6 +97,56 @@ TEST_F(Run, ExhaustiveCertifiesTheBestOfTheGrid) {
   const auto& survey = x["exhaustive"];
   EXPECT_GT(survey["feasible"].get<int>(), 0);
   EXPECT_GE(survey["near_optimal"].size(), 1u);
+}
+
+TEST_F(Run, ParetoFrontIsWrittenAndPlottedTheSameForAnyThreads) {
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --pareto --out p1 --threads 1"), 0)
+      << read_file(work_ / "stderr.txt");
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --pareto --out p3 --threads 3 --cache off"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --out x"), 0);
+  const nlohmann::json p = result("p1");
+  EXPECT_EQ(p, result("p3"));
+  const nlohmann::json x = result("x");
+  EXPECT_FALSE(x.contains("pareto"));
+  EXPECT_NE(p["input_hash"], x["input_hash"]);  // a result without the front is not one with it
+  nlohmann::json without = p;
+  without.erase("pareto");
+  without.erase("input_hash");
+  nlohmann::json plain = x;
+  plain.erase("input_hash");
+  EXPECT_EQ(without, plain);  // the front changes nothing else
+
+  const nlohmann::json& pareto = p["pareto"];
+  const auto& front = pareto["front"];
+  ASSERT_GE(front.size(), 2u);
+  EXPECT_EQ(pareto["front_size"], front.size());
+  EXPECT_EQ(pareto["evaluated"].get<int>() + pareto["skipped"].get<int>(), pareto["reachable"].get<int>());
+  EXPECT_EQ(pareto["reachable"], p["exhaustive"]["reachable"]);
+  for (std::size_t i = 1; i < front.size(); ++i) EXPECT_LE(front[i - 1]["total"], front[i]["total"]);
+  // A point's objectives are its evaluation's: the path chosen for the weighted sum.
+  std::string out;
+  const nlohmann::json& point = front.back();
+  ASSERT_EQ(pipegrasp("evaluate jobs/coarse.yaml --grasp " + point["grasp"].get<std::string>(), &out), 0);
+  const nlohmann::json evaluated = nlohmann::json::parse(out)["cost"];
+  for (const char* key : {"total", "joint_motion", "deformation_mm", "manipulability"}) {
+    EXPECT_EQ(evaluated[key], point[key]) << key;
+  }
+  // The weighted optimum is on the front or dominated by a point of it.
+  ASSERT_TRUE(pareto.contains("optimum_on_front"));
+  EXPECT_NE(pareto["optimum_on_front"].get<bool>(), pareto.contains("optimum_dominated_by"));
+
+  const std::string report = read_file(work_ / "p1" / "pipe1-fiab" / "report.html");
+  for (const char* id : {"plot-pareto-joint_motion-deformation", "plot-pareto-joint_motion-manipulability",
+                         "plot-pareto-deformation-manipulability"}) {
+    EXPECT_NE(report.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  }
+  for (const char* label : {"O1 (rad²)", "O2 (mm)", "O3 (rad/m)"}) EXPECT_NE(report.find(label), std::string::npos) << label;
+  EXPECT_EQ(count(report, "class=\"optimum\""), 3u);
+  EXPECT_EQ(count(report, "class=\"front\""), 3 * front.size());
+
+  EXPECT_EQ(pipegrasp("run jobs/coarse.yaml --algo bees --pareto --out b"), 2);
+  EXPECT_NE(read_file(work_ / "stderr.txt").find("--pareto: the Pareto front is found by the exhaustive search"),
+            std::string::npos);
 }
 
 TEST_F(Run, AnOrderWithoutFeasibleGraspIsAnAnswer) {
