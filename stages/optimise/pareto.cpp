@@ -48,7 +48,7 @@ ParetoResult pareto_front(const evaluate::Problem& problem, const ParetoSettings
   std::vector<double> weighted(grid.size());
   std::vector<std::uint64_t> order;
   for (std::uint64_t i = 0; i < grid.size(); ++i) {
-    if (bounds[i][0] >= GraspScore::kInfinityCost) continue;
+    if (bounds[i][0] >= GraspScore::kInfinityCost) continue;  // out of reach: every bound is infinite
     double sum = 0;
     for (std::size_t k = 0; k < w.size(); ++k) sum += w[k] * bounds[i][k];
     weighted[i] = sum;

@@ -12,7 +12,9 @@
 #include <fstream>
 #include <regex>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 namespace pipegrasp::exporter {
 namespace {
@@ -167,6 +169,44 @@ TEST(Report, AxesHaveUnitsWholeWaypointTicksAndStartAtZero) {
   EXPECT_NE(html.find("<th>q1 (rad / &#176;)</th>"), std::string::npos);
   EXPECT_NE(html.find("<td>0.100000 / 5.730</td>"), std::string::npos);
   EXPECT_NE(html.find("<a class=\"program\" href=\"pipe1_fiab.mod\">pipe1_fiab.mod</a>"), std::string::npos);
+}
+
+// The Pareto front: one plot per pair of objectives, axes with units, every point inside the
+// frame, the weighted optimum ringed where its dot is.
+TEST(Report, ParetoFrontInEachPairOfObjectivesWithTheOptimumRinged) {
+  ReportData d = feasible_data();
+  EXPECT_EQ(render_report_html(d).find("Pareto front"), std::string::npos);
+  d.pareto_front = std::vector<std::vector<double>>{{0.5, 0.8, 2.0}, {0.4, 1.1, 2.5}, {0.9, 0.6, 1.5}};
+  d.pareto_reachable = 1000;
+  const std::string html = render_report_html(d);
+  EXPECT_NE(html.find("3 grasps of the grid are non-dominated over (O1, O2, O3), among 1000 reachable grasps"),
+            std::string::npos);
+  const std::regex circle("<circle class=\"(front|optimum)\"[^>]* cx=\"([0-9.]+)\" cy=\"([0-9.]+)\"");
+  for (const auto& [id, x_label, y_label] :
+       {std::tuple{"plot-pareto-joint_motion-deformation", "O1 (rad²)", "O2 (mm)"},
+        std::tuple{"plot-pareto-joint_motion-manipulability", "O1 (rad²)", "O3 (rad/m)"},
+        std::tuple{"plot-pareto-deformation-manipulability", "O2 (mm)", "O3 (rad/m)"}}) {
+    SCOPED_TRACE(id);
+    const std::size_t begin = html.find(std::string("<svg id=\"") + id + "\"");
+    ASSERT_NE(begin, std::string::npos);
+    const std::string svg = html.substr(begin, html.find("</svg>", begin) - begin);
+    EXPECT_NE(svg.find(std::string(">") + x_label + "</text>"), std::string::npos);
+    EXPECT_NE(svg.find(std::string(">") + y_label + "</text>"), std::string::npos);
+    std::vector<std::pair<double, double>> dots;
+    std::optional<std::pair<double, double>> ring;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), circle); it != std::sregex_iterator(); ++it) {
+      const std::pair<double, double> at{std::stod((*it)[2]), std::stod((*it)[3])};
+      EXPECT_GE(at.first, 70);  // inside the frame
+      EXPECT_LE(at.first, 500);
+      EXPECT_GE(at.second, 30);
+      EXPECT_LE(at.second, 215);
+      if ((*it)[1] == "front") dots.push_back(at);
+      else ring = at;
+    }
+    ASSERT_EQ(dots.size(), 3u);
+    ASSERT_TRUE(ring.has_value());
+    EXPECT_EQ(*ring, dots[0]);  // the optimum is the first point here
+  }
 }
 
 TEST(Report, StatusSaysWhatIsKnown) {
