@@ -516,19 +516,26 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
   return result;
 }
 
+// The IK graph of every solution of grasp g, for a bound; false when the gripper does not fit
+// or a waypoint is out of reach. Most of a grid is out of reach, and neighbouring grasps mostly
+// fail at the same waypoint: the one that failed last is tried first, and the first failure
+// ends the bound.
+bool solve_ik_graph_for_bound(State& s, const frame::GridGrasp& g) {
+  const Problem& problem = *s.problem;
+  if (!problem.gripper_fits(g.section)) return false;
+  fill_poses(s, g, nullptr);
+  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
+  if (s.ik.count == 0) return false;
+  return solve_all_ik(s, true) == 0;
+}
+
 }  // namespace
 
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
                    IkGraphSearch search) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
-  if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
-  fill_poses(s, g, nullptr);
-  // Most of a grid is out of reach, and neighbouring grasps mostly fail at the same waypoint:
-  // the one that failed last is tried first, and the first failure ends the bound.
-  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
-  if (s.ik.count == 0) return GraspScore::kInfinityCost;
-  if (solve_all_ik(s, true) > 0) return GraspScore::kInfinityCost;
+  if (!solve_ik_graph_for_bound(s, g)) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   double path = 0;
   if (search == IkGraphSearch::wrapped) {
@@ -549,11 +556,7 @@ ObjectiveVector objective_lower_bounds(const Problem& problem, EvaluationWorkspa
   const std::size_t n = problem.waypoint_count();
   ObjectiveVector bounds;
   bounds.value.fill(GraspScore::kInfinityCost);
-  if (!problem.gripper_fits(g.section)) return bounds;
-  fill_poses(s, g, nullptr);
-  kinematics::solve_ik(problem.robot(), s.tcp[s.last_unreachable], s.ik);
-  if (s.ik.count == 0) return bounds;
-  if (solve_all_ik(s, true) > 0) return bounds;
+  if (!solve_ik_graph_for_bound(s, g)) return bounds;
   // O1 alone: no vertex costs, weight 1 (exact: 1·x = x). Every path's left-to-right sum, as
   // finish_feasible adds it, is at least the forward pass's minimum.
   s.branch_cost.assign(s.wrapped.branch_begin(n), 0.0);
