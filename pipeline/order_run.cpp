@@ -201,7 +201,7 @@ nlohmann::ordered_json pareto_json(const evaluate::Problem& problem, const optim
   if (optimum.feasible()) {
     doc["optimum_on_front"] = optimum_on_front;
     if (!optimum_on_front) {
-      // Dominated, as it may be by rounding alone: its θ twin's O1 one unit in the last place lower.
+      // Dominated, as it may be by rounding alone: its θ twin's O1 a few units in the last place lower.
       for (const optimise::RankedGrasp& point : r.front) {
         if (!optimise::dominates(point.score.objectives, optimum.objectives)) continue;
         doc["optimum_dominated_by"] = grid.label(problem.pipe(), point.grasp);

@@ -3,8 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
+#include "pipe1_problem.hpp"
 #include "synthetic.hpp"
 
 namespace pipegrasp::optimise {
@@ -12,14 +11,9 @@ namespace {
 
 class RealProblem {
  public:
-  RealProblem()
-      : order_(parse::load_order(std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "pipe1.yaml")),
-        cell_(collision::Cell::load(order_.cell_file, order_.allowed_root)),
-        robot_(kinematics::Robot::load(order_.robot_file, robot_options(order_, cell_))),
-        problem_(order_, robot_, cell_),
-        workspace_(problem_) {}
+  RealProblem() : workspace_(pipe1_.problem()) {}
 
-  const evaluate::Problem& problem() const { return problem_; }
+  const evaluate::Problem& problem() const { return pipe1_.problem(); }
 
   /// Evaluates with each grasp's cutoff when `honour_cutoffs`, else in full; counts the
   /// bounded scores it returns.
@@ -29,24 +23,14 @@ class RealProblem {
       evaluate::EvaluationOptions options;
       for (std::size_t i = 0; i < grasps.size(); ++i) {
         options.cutoff = honour_cutoffs ? cutoffs[i] : evaluate::GraspScore::kInfinityCost;
-        scores[i] = evaluate::evaluate(problem_, workspace_, grasps[i], options).score;
+        scores[i] = evaluate::evaluate(problem(), workspace_, grasps[i], options).score;
         if (scores[i].bounded) ++*bounded;
       }
     };
   }
 
  private:
-  static kinematics::RobotLoadOptions robot_options(const parse::Order& order, const collision::Cell& cell) {
-    kinematics::RobotLoadOptions options;
-    options.allowed_root = order.allowed_root;
-    options.world_T_mount = cell.robot_mount();
-    return options;
-  }
-
-  parse::Order order_;
-  collision::Cell cell_;
-  kinematics::Robot robot_;
-  evaluate::Problem problem_;
+  test::Pipe1Problem pipe1_;
   evaluate::EvaluationWorkspace workspace_;
 };
 

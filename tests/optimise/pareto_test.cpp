@@ -5,46 +5,24 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <limits>
 #include <set>
 
 #include "optimise/pareto.hpp"
+#include "pipe1_problem.hpp"
 
 namespace pipegrasp::optimise {
 namespace {
 
 using evaluate::ObjectiveVector;
 
-class CoarsePipe1 {
- public:
-  CoarsePipe1()
-      : order_(parse::load_order(std::filesystem::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "pipe1.yaml")),
-        cell_(collision::Cell::load(order_.cell_file, order_.allowed_root)),
-        robot_(kinematics::Robot::load(order_.robot_file, robot_options(order_, cell_))),
-        problem_(coarse(order_), robot_, cell_) {}
-
-  const evaluate::Problem& problem() const { return problem_; }
-
- private:
-  static kinematics::RobotLoadOptions robot_options(const parse::Order& order, const collision::Cell& cell) {
-    kinematics::RobotLoadOptions options;
-    options.allowed_root = order.allowed_root;
-    options.world_T_mount = cell.robot_mount();
-    return options;
-  }
-  static evaluate::ProblemSettings coarse(const parse::Order& order) {
-    evaluate::ProblemSettings settings = evaluate::problem_settings(order);
-    settings.grid.len_step_mm = 10;
-    settings.grid.phi_step_deg = 10;
-    return settings;
-  }
-
-  parse::Order order_;
-  collision::Cell cell_;
-  kinematics::Robot robot_;
-  evaluate::Problem problem_;
-};
+// Pipe1 on a 10 mm × 10° grid.
+test::Pipe1Problem coarse_pipe1() {
+  return test::Pipe1Problem([](evaluate::ProblemSettings& s) {
+    s.grid.len_step_mm = 10;
+    s.grid.phi_step_deg = 10;
+  });
+}
 
 // Every grasp's evaluation, in grid order.
 std::vector<evaluate::GraspScore> evaluate_every_grasp(const evaluate::Problem& problem) {
@@ -78,7 +56,7 @@ TEST(Dominance, IsStrictAndExact) {
 }
 
 TEST(ParetoFront, EqualsTheBruteForceOverEveryGrasp) {
-  const CoarsePipe1 coarse;
+  const test::Pipe1Problem coarse = coarse_pipe1();
   const evaluate::Problem& problem = coarse.problem();
   const frame::GraspGrid& grid = problem.grid();
   const std::vector<evaluate::GraspScore> scores = evaluate_every_grasp(problem);
