@@ -153,21 +153,14 @@ std::string front_plot(const ReportData& d, std::size_t a, std::size_t b, const 
   // The title names the objectives; the axes give symbol and unit (a y label must fit the height).
   const PlotArea area = plot_axes(svg, oa.symbol + " (" + oa.unit + ")", ob.symbol + " (" + ob.unit + ")", s, false,
                                   false, 0.04);
-  auto dot = [&](double x, double y) {
-    svg << "<circle class=\"front\" fill=\"#1f6feb\" opacity=\"0.6\" cx=\"" << number(x, "%.2f") << "\" cy=\""
-        << number(y, "%.2f") << "\" r=\"2\"/>";
-  };
-  auto ring = [&](double x, double y) {
-    svg << "<circle class=\"optimum\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" cx=\"" << number(x, "%.2f")
-        << "\" cy=\"" << number(y, "%.2f") << "\" r=\"6\"/>";
-  };
   for (std::size_t i = 0; i < d.pareto_front->size(); ++i) {
-    dot(area.px(s.x[i]), area.py(s.y[i]));
-    svg << '\n';
+    svg << "<circle class=\"front\" fill=\"#1f6feb\" opacity=\"0.6\" cx=\"" << number(area.px(s.x[i]), "%.2f")
+        << "\" cy=\"" << number(area.py(s.y[i]), "%.2f") << "\" r=\"2\"/>\n";
   }
   if (optimum) {
-    ring(area.px((*optimum)[0]), area.py((*optimum)[1]));
-    svg << '\n';
+    svg << "<circle class=\"optimum\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" cx=\""
+        << number(area.px((*optimum)[0]), "%.2f") << "\" cy=\"" << number(area.py((*optimum)[1]), "%.2f")
+        << "\" r=\"6\"/>\n";
   }
   svg << "</svg>\n";
   return svg.str();
