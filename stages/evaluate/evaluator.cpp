@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -575,21 +576,28 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
   return result;
 }
 
+// The IK graph of every solution of grasp g, for a bound; false when the gripper does not fit
+// or a waypoint is out of reach. Most of a grid is out of reach, and neighbouring grasps mostly
+// fail at the same waypoint: the one that failed last is tried first, and the first failure
+// ends the bound.
+bool solve_ik_graph_for_bound(State& s, const frame::GridGrasp& g) {
+  const Problem& problem = *s.problem;
+  if (!problem.gripper_fits(g.section)) return false;
+  fill_poses(s, g, nullptr);
+  s.vertices.clear();
+  s.vertex_turns.clear();
+  solve_waypoint_ik(s, s.last_unreachable);
+  if (s.vertices.empty()) return false;
+  return solve_all_ik(s, true) == 0;
+}
+
 }  // namespace
 
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
                    IkGraphSearch search) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
-  if (!problem.gripper_fits(g.section)) return GraspScore::kInfinityCost;
-  fill_poses(s, g, nullptr);
-  // Most of a grid is out of reach, and neighbouring grasps mostly fail at the same waypoint:
-  // the one that failed last is tried first, and the first failure ends the bound.
-  s.vertices.clear();
-  s.vertex_turns.clear();
-  solve_waypoint_ik(s, s.last_unreachable);
-  if (s.vertices.empty()) return GraspScore::kInfinityCost;
-  if (solve_all_ik(s, true) > 0) return GraspScore::kInfinityCost;
+  if (!solve_ik_graph_for_bound(s, g)) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   double path = 0;
   if (search == IkGraphSearch::wrapped) {
@@ -602,6 +610,35 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
         s.path_workspace, s.path);
   }
   return path + position_cost_of(s, g);
+}
+
+ObjectiveVector objective_lower_bounds(const Problem& problem, EvaluationWorkspace& workspace,
+                                      const frame::GridGrasp& g) {
+  State& s = detail::WorkspaceAccess::state(workspace);
+  const std::size_t n = problem.waypoint_count();
+  ObjectiveVector bounds;
+  bounds.value.fill(GraspScore::kInfinityCost);
+  if (!solve_ik_graph_for_bound(s, g)) return bounds;
+  // O1 alone: no vertex costs, weight 1 (exact: 1·x = x). Every path's left-to-right sum, as
+  // finish_feasible adds it, is at least the forward pass's minimum.
+  s.branch_cost.assign(s.wrapped.branch_begin(n), 0.0);
+  bounds[Objective::joint_motion] =
+      shortest_wrapped_path(s.wrapped, s.branch_cost, 1.0, s.wrapped_workspace, s.path, 0, problem.carriage_m_per_rad());
+  // Vertex terms are separable along a path: the least per layer, summed in waypoint order.
+  for_each_objective_of<TermKind::vertex>([&](Objective k) { bounds[k] = 0; });
+  for (std::size_t i = 1; i < n; ++i) {
+    ObjectiveVector least;
+    least.value.fill(std::numeric_limits<double>::infinity());
+    for (int v = 0; v < s.layer_begin[i + 1] - s.layer_begin[i]; ++v) {
+      const ObjectiveVector terms = vertex_terms_at(s, vertex_q(s, i, v), s.direction[i]);
+      for_each_objective_of<TermKind::vertex>([&](Objective k) { least[k] = std::min(least[k], terms[k]); });
+    }
+    for_each_objective_of<TermKind::vertex>([&](Objective k) { bounds[k] += least[k]; });
+  }
+  const frame::Grasp grasp = problem.grid().grasp(g);
+  const PositionInput position = position_input(problem.deformation_memo().get(grasp.section, grasp.len_m, s.fea));
+  for_each_objective_of<TermKind::position>([&](Objective k) { bounds[k] = position_total(k, position); });
+  return bounds;
 }
 
 Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
