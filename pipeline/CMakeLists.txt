@@ -1,6 +1,7 @@
 file(GLOB PIPEGRASP_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # The commands' shared code, compiled once for both executables.
-add_library(pipegrasp_pipeline OBJECT order_context.cpp result_json.cpp cache_keys.cpp order_run.cpp order_outputs.cpp)
+add_library(pipegrasp_pipeline OBJECT order_context.cpp result_json.cpp cache_keys.cpp order_run.cpp order_outputs.cpp
+  progress.cpp)
 target_include_directories(pipegrasp_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The version every program and report states (project(... VERSION) in the top CMakeLists.txt).
 target_compile_definitions(pipegrasp_pipeline PUBLIC PIPEGRASP_VERSION="${PROJECT_VERSION}")

@@ -58,6 +58,7 @@
 #include <thread>
 
 #include "cache/content_hash.hpp"
+#include "progress.hpp"
 #include "cache_keys.hpp"
 #include "commands.hpp"
 #include "core/document.hpp"
@@ -283,72 +284,17 @@ class StopOnSignals {
 // std::exception, so that nothing on the way mistakes it for a failure.
 struct Abandoned {};
 
-// Progress on stderr: a live bar redrawn in place on a terminal, else one line per order.
-class Progress {
- public:
-  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(2) == 1), started_(Clock::now()) {}
-
-  void begin(std::size_t slot, const std::string& name) {
-    std::lock_guard lock(mutex_);
-    running_[slot] = {name, 0};
-    current_ = slot;
-    draw(true);
-  }
-  void evaluations(std::size_t slot, std::uint64_t count) {
-    std::lock_guard lock(mutex_);
-    running_[slot].second = count;
-    current_ = slot;
-    draw(false);
-  }
-  void end(std::size_t slot, const Row& row) {
-    std::lock_guard lock(mutex_);
-    running_.erase(slot);
-    ++done_;
-    if (!tty_) {
-      std::cerr << '[' << done_ << '/' << total_ << "] " << row.file << ": " << row.status;
-      if (row.skipped) std::cerr << " (unchanged, skipped)";
-      if (row.grasp) std::cerr << ' ' << *row.grasp;
-      if (row.cost) std::cerr << " cost " << *row.cost;
-      std::cerr << ", " << row.evaluations << " evaluations, " << row.cache_hits << " cache hits, "
-                << format_seconds(row.seconds);
-      if (row.error) std::cerr << ": " << *row.error;
-      std::cerr << std::endl;
-    } else {
-      if (!running_.empty()) current_ = running_.begin()->first;
-      draw(true);
-    }
-  }
-  void finish() {
-    std::lock_guard lock(mutex_);
-    if (tty_) std::cerr << '\n' << std::flush;
-  }
-
- private:
-  void draw(bool force) {
-    if (!tty_) return;
-    const auto now = Clock::now();
-    if (!force && now - last_draw_ < std::chrono::milliseconds(100)) return;
-    last_draw_ = now;
-    const double elapsed = std::chrono::duration<double>(now - started_).count();
-    constexpr int kWidth = 20;
-    const int filled = total_ == 0 ? kWidth : static_cast<int>(kWidth * done_ / total_);
-    std::ostringstream line;
-    line << "\r\033[K[" << std::string(static_cast<std::size_t>(filled), '#')
-         << std::string(static_cast<std::size_t>(kWidth - filled), '.') << "] " << done_ << '/' << total_;
-    const auto it = running_.find(current_);
-    if (it != running_.end()) line << "  " << it->second.first << " (" << it->second.second << " evaluations)";
-    line << "  elapsed " << format_seconds(elapsed) << "  ETA ";
-    if (done_ == 0) line << '?';
-    else line << format_seconds(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
-    std::cerr << line.str() << std::flush;
-  }
-
-  std::mutex mutex_;
-  std::size_t total_, done_ = 0, current_ = 0;
-  bool tty_;
-  Clock::time_point started_, last_draw_{};
-  std::map<std::size_t, std::pair<std::string, std::uint64_t>> running_;
-};
+// An order's line in the progress: file, status, grasp, cost, counts, time, error.
+std::string progress_line(const Row& row) {
+  std::ostringstream line;
+  line << row.file << ": " << row.status;
+  if (row.skipped) line << " (unchanged, skipped)";
+  if (row.grasp) line << ' ' << *row.grasp;
+  if (row.cost) line << " cost " << *row.cost;
+  line << ", " << row.evaluations << " evaluations, " << row.cache_hits << " cache hits, " << format_seconds(row.seconds);
+  if (row.error) line << ": " << *row.error;
+  return line.str();
+}
 
 template <typename T>
 nlohmann::ordered_json or_null(const std::optional<T>& value) {
@@ -462,7 +408,7 @@ struct Batch {
   std::vector<std::string> duplicate_of;  ///< parallel to entries: the earlier file with its id
   cache::MemoStore* store;
   int threads_per_order;
-  Progress* progress;
+  BatchProgress* progress;
 
   Row process(std::size_t slot) {
     const auto started = Clock::now();
@@ -533,7 +479,7 @@ struct Batch {
       row.error = printable(std::string("internal error: ") + e.what());
     }
     row.seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    progress->end(slot, row);
+    progress->end(slot, progress_line(row));
     return row;
   }
 
@@ -668,9 +614,11 @@ int run_batch(const BatchOptions& options) {
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(1, batch.entries.size()))));
   batch.threads_per_order = std::max(1, threads / jobs);
+  // From here on warnings print above the progress block.
+  BatchProgress progress = BatchProgress::for_stderr(batch.entries.size());
+  progress.capture(std::cerr);
   cache::MemoStore store = open_cache(options.cache);
   batch.store = &store;
-  Progress progress(batch.entries.size());
   batch.progress = &progress;
 
   std::vector<Row> rows(batch.entries.size());

@@ -27,7 +27,7 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"str1", "str2", "str3"}));
   cmd->add_option("--seed", options->seed, "random seed (default: the order's)");
   cmd->add_flag("--single-ik", options->single_ik, "one numeric IK solution per waypoint (paper §6.2.4)");
-  cmd->add_flag("--survey", options->survey, "exhaustive: also count the feasible grasps and their regions");
+  cmd->add_flag("--survey", options->survey, "exhaustive: also count the feasible grasps and their regions; the others: evaluate every grasp in full and say what blocks the order also when it is feasible");
   cmd->add_option("--threads", options->threads, "evaluation threads (default: all cores)");
   cmd->add_option("--out", options->out, "output directory (default: out)");
   cmd->add_option("--root", options->root, "directory tree that referenced files must lie in");

@@ -218,6 +218,8 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     w.pipe_rpy_deg = rpy_deg(wp.pipe_pose.linear());
     w.tcp_position_m = vec3(wp.tcp_pose.translation());
     w.tcp_from_base_m = (wp.tcp_pose.translation() - problem.robot().world_T_base().translation()).norm();
+    if (wp.status == evaluate::WaypointStatus::unreachable) w.reach = reach_phrase(reach_json(problem, wp.reach));
+    w.contact_distance_mm = wp.pair.distance_m * 1000.0;
     if (score.feasible()) {
       w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
       w.objective_values.assign(wp.terms.value.begin(), wp.terms.value.end());
@@ -230,6 +232,29 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
   d.approach_distance_mm = problem.settings().approach.distance_m * 1000.0;
   d.approach_status = !report.approach_planned ? "not_planned" : report.approach.ok() ? "ok" : "failed";
   if (report.approach_planned) d.approach_failure = report.approach.failure();
+  if (result.contains("blocking")) {
+    const auto& b = result["blocking"];
+    exporter::ReportBlocking blocking;
+    blocking.grasps = b["grasps"].get<std::uint64_t>();
+    blocking.infeasible = b["infeasible"].get<std::uint64_t>();
+    blocking.gripper_cannot_hold = b["gripper_cannot_hold"].get<std::uint64_t>();
+    blocking.approach_failed = b["approach_failed"].get<std::uint64_t>();
+    for (const auto& w : b["waypoints"]) {
+      blocking.waypoints.push_back({w["unreachable"].get<std::uint64_t>(), w["colliding"].get<std::uint64_t>()});
+    }
+    for (const auto& c : b["segments_cut"]) {
+      blocking.segments_cut.push_back({c["segment"].get<std::string>(), c["grasps"].get<std::uint64_t>()});
+    }
+    for (const auto& c : b["pairs"]) blocking.pairs.push_back({c["pair"].get<std::string>(), c["grasps"].get<std::uint64_t>()});
+    blocking.pairs_total = b["pairs_total"].get<std::uint64_t>();
+    if (!b["nearest_miss"].is_null()) {
+      const auto& miss = b["nearest_miss"];
+      blocking.nearest_miss = miss["grasp"].get<std::string>();
+      blocking.nearest_miss_cost = miss["constraint_cost"].get<int>();
+      for (const auto& v : miss["violations"]) blocking.nearest_miss_violations.push_back(violation_sentence(v));
+    }
+    d.blocking = std::move(blocking);
+  }
   if (result.contains("trace")) {
     for (const auto& point : result["trace"]) {
       exporter::ReportTracePoint t;

@@ -206,67 +206,89 @@ CachedEvaluator::CachedEvaluator(const evaluate::Problem& problem, int threads,
       store_(store != nullptr && store->enabled() ? store : nullptr),
       context_(std::move(context)) {}
 
-void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+void CachedEvaluator::collect_blocking(evaluate::BlockingTally& tally, bool in_full) {
+  tally_ = &tally;
+  in_full_ = in_full;
+}
+
+void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> requested_cutoffs,
                                  std::span<evaluate::GraspScore> scores) {
   requested_ += grasps.size();
-  if (store_ == nullptr) {
-    evaluator_.evaluate(grasps, cutoffs, scores);
-    count_bounded(scores);
-    if (on_batch) on_batch(requested_);
-    return;
-  }
+  // Evaluated in full, every grasp is tallied; the run is the same (optimiser.hpp, Cutoffs).
+  const std::span<const double> cutoffs = in_full_ ? std::span<const double>() : requested_cutoffs;
+  auto cutoff_of = [&](std::size_t i) { return cutoffs.empty() ? evaluate::GraspScore::kInfinityCost : cutoffs[i]; };
   const frame::GraspGrid& grid = problem_.grid();
   indices_.resize(grasps.size());
   for (std::size_t i = 0; i < grasps.size(); ++i) indices_[i] = static_cast<std::int64_t>(grid.index_of(grasps[i]));
+  std::vector<std::optional<std::string>> found;
+  if (store_ != nullptr) {
+    try {
+      found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
+      store_ = nullptr;
+    }
+  }
   misses_.clear();
   miss_cutoffs_.clear();
   miss_at_.clear();
-  try {
-    const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
-    for (std::size_t i = 0; i < grasps.size(); ++i) {
-      std::optional<evaluate::GraspScore> score;
-      if (found[i]) {
-        score = evaluate::decode_evaluation_score(*found[i], problem_.waypoint_count(), problem_.robot().joint_count());
-      }
-      if (score) {
-        scores[i] = *score;
-        ++hits_;
-      } else {
-        misses_.push_back(grasps[i]);
-        miss_cutoffs_.push_back(cutoffs[i]);
-        miss_at_.push_back(i);
-      }
+  // The records tallied: only what an evaluation without a cache gives in full whatever the
+  // cache holds (a grasp sent with a cutoff may be bounded evaluated afresh, complete stored).
+  tally_records_.assign(grasps.size(), std::string_view());
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    std::optional<evaluate::GraspScore> score;
+    if (!found.empty() && found[i]) {
+      score = evaluate::decode_evaluation_score(*found[i], problem_.waypoint_count(), problem_.robot().joint_count());
     }
-  } catch (const cache::CacheError& e) {
-    std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
-    store_ = nullptr;
-    evaluator_.evaluate(grasps, cutoffs, scores);
-    count_bounded(scores);
-    if (on_batch) on_batch(requested_);
-    return;
+    if (score) {
+      scores[i] = *score;
+      ++hits_;
+      if (!(cutoff_of(i) < evaluate::GraspScore::kInfinityCost)) tally_records_[i] = *found[i];
+    } else {
+      misses_.push_back(grasps[i]);
+      miss_cutoffs_.push_back(cutoff_of(i));
+      miss_at_.push_back(i);
+    }
   }
   if (!misses_.empty()) {
     miss_scores_.resize(misses_.size());
     if (miss_records_.size() < misses_.size()) miss_records_.resize(misses_.size());
     // The detail is a view into the evaluating thread's workspace, valid only during the call:
     // its part of the record is encoded there, the score's part afterwards.
+    const bool records_wanted = store_ != nullptr || tally_ != nullptr;
     evaluator_.evaluate(misses_, miss_cutoffs_, miss_scores_,
-                        [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
-                          if (!miss_scores_[j].bounded) evaluate::begin_evaluation_record(detail, miss_records_[j]);
+                        [this, records_wanted](std::size_t j, const evaluate::EvaluationDetail& detail) {
+                          if (records_wanted && !miss_scores_[j].bounded) {
+                            evaluate::begin_evaluation_record(detail, miss_records_[j]);
+                          }
                         });
     for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
     count_bounded(miss_scores_);
-    try {
+    if (records_wanted) {
       for (std::size_t j = 0; j < misses_.size(); ++j) {
-        if (miss_scores_[j].bounded) continue;
-        evaluate::finish_evaluation_record(miss_scores_[j], miss_records_[j]);
-        store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
+        if (!miss_scores_[j].bounded) evaluate::finish_evaluation_record(miss_scores_[j], miss_records_[j]);
       }
-      store_->flush();
-    } catch (const cache::CacheError& e) {
-      std::cerr << "pipegrasp: warning: cache write failed, going on without the cache: " << e.what() << '\n';
-      store_ = nullptr;
     }
+    if (store_ != nullptr) {
+      try {
+        for (std::size_t j = 0; j < misses_.size(); ++j) {
+          if (miss_scores_[j].bounded) continue;
+          store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
+        }
+        store_->flush();
+      } catch (const cache::CacheError& e) {
+        std::cerr << "pipegrasp: warning: cache write failed, going on without the cache: " << e.what() << '\n';
+        store_ = nullptr;
+      }
+    }
+  }
+  if (tally_ != nullptr) {
+    for (std::size_t j = 0; j < misses_.size(); ++j) {
+      if (!miss_scores_[j].bounded && !(miss_cutoffs_[j] < evaluate::GraspScore::kInfinityCost)) {
+        tally_records_[miss_at_[j]] = miss_records_[j];
+      }
+    }
+    tally_->add(grasps, tally_records_);
   }
   if (on_batch) on_batch(requested_);
 }
@@ -306,10 +328,25 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     run.seed = optimiser.seed;
     CachedEvaluator evaluator(problem, settings.threads, evaluation, settings.store, outcome.context_key);
     evaluator.on_batch = settings.progress;
+    evaluate::BlockingTally tally(problem);
+    evaluator.collect_blocking(tally, settings.survey);
     const optimise::OptimiserResult result = optimise::optimise(
         problem.pipe(), problem.grid(), optimiser,
         [&](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
             std::span<evaluate::GraspScore> scores) { evaluator(grasps, cutoffs, scores); });
+    // An infeasible search sends every grasp without a cutoff (the cutoffs beat feasible
+    // incumbents), so the tally holds every grasp it evaluated.
+    if (!result.score.feasible() || settings.survey) {
+      tally.find_pairs(evaluator.evaluator(), settings.single_ik);
+      evaluate::GraspReport nearest_report;
+      frame::GridGrasp nearest = result.best;
+      if (tally.nearest_miss()) {
+        nearest = problem.grid().at(tally.nearest_miss()->grid_index);
+        evaluate::EvaluationWorkspace workspace(problem);
+        evaluate::evaluate(problem, workspace, nearest, evaluation, &nearest_report);
+      }
+      run.blocking = blocking_json(problem, tally, nearest, nearest_report);
+    }
     outcome.best = result.best;
     run.evaluations = result.evaluations;
     run.cache_hits = evaluator.hits();

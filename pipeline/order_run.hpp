@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cache/memo_store.hpp"
+#include "evaluate/blocking.hpp"
 #include "evaluate/parallel.hpp"
 #include "order_context.hpp"
 #include "result_json.hpp"
@@ -36,6 +37,12 @@ class CachedEvaluator {
   void operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
                   std::span<evaluate::GraspScore> scores);
 
+  /// From now on adds every request evaluated in full, afresh or from the store, to `tally`
+  /// (evaluate/blocking.hpp): those sent without a cutoff, or every one when `in_full`, which
+  /// then evaluates every grasp in full, ignoring the cutoffs (the run is the same, only slower).
+  void collect_blocking(evaluate::BlockingTally& tally, bool in_full);
+  evaluate::ParallelEvaluator& evaluator() noexcept { return evaluator_; }
+
   std::uint64_t hits() const noexcept { return hits_; }
   /// Requests answered with a bounded score (evaluated with their cutoff, not stored).
   std::uint64_t bounded() const noexcept { return bounded_; }
@@ -53,6 +60,8 @@ class CachedEvaluator {
   }
 
   std::uint64_t hits_ = 0, bounded_ = 0, requested_ = 0;
+  evaluate::BlockingTally* tally_ = nullptr;
+  bool in_full_ = false;
   // Scratch reused between batches.
   std::vector<std::int64_t> indices_;
   std::vector<frame::GridGrasp> misses_;
@@ -60,6 +69,7 @@ class CachedEvaluator {
   std::vector<std::size_t> miss_at_;
   std::vector<evaluate::GraspScore> miss_scores_;
   std::vector<std::string> miss_records_;  ///< one slot per miss, written by its evaluating thread
+  std::vector<std::string_view> tally_records_;
 };
 
 /// What run_order did with the deformation (O2) records of the memo store.
@@ -80,7 +90,9 @@ struct OrderRunSettings {
   parse::OptimiserSettings optimiser;  ///< the order's, with command-line overrides applied
   int threads = 1;                     ///< evaluation threads (≥ 1)
   bool single_ik = false;
-  bool survey = false;                 ///< exhaustive only
+  /// Exhaustive: also count the feasible grasps and their regions. The others: evaluate every
+  /// grasp in full and say what blocks the order even when it is feasible.
+  bool survey = false;
   cache::MemoStore* store = nullptr;   ///< null: no cache
   /// Called after every evaluation batch with the order's grasp count so far.
   std::function<void(std::uint64_t evaluations)> progress;

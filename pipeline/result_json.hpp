@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evaluate/blocking.hpp"
 #include "evaluate/evaluator.hpp"
 #include "order_context.hpp"
 
@@ -34,6 +35,7 @@ struct RunInfo {
   std::optional<int> iterations;
   std::vector<TracePoint> trace;
   std::optional<nlohmann::ordered_json> exhaustive;
+  std::optional<nlohmann::ordered_json> blocking;  ///< blocking_json, when collected
 };
 
 /// "ok", "unreachable" or "colliding", as result.json, the report and `cache show` spell them.
@@ -52,6 +54,23 @@ bool is_feasible_status(const std::string& status);
 /// `approach.checked: false` (where they do not count in the search), so that nothing known to
 /// collide is exported.
 std::string job_refusal(const evaluate::GraspReport& report);
+
+/// result.json's `blocking`: what the tally holds (shares of its `grasps`), the pairs that
+/// block most, and the nearest miss `nearest` with its detailed evaluation `nearest_report`.
+nlohmann::ordered_json blocking_json(const evaluate::Problem& problem, const evaluate::BlockingTally& tally,
+                                     const frame::GridGrasp& nearest, const evaluate::GraspReport& nearest_report);
+
+/// Every violation of an infeasible grasp's detailed evaluation, one object each: the grasp
+/// the gripper cannot hold, each unreachable waypoint with its shortfall, each colliding
+/// waypoint with its pair and clearance, each cut segment, a failed approach or retreat.
+nlohmann::ordered_json violations_json(const evaluate::Problem& problem, const evaluate::GraspReport& report);
+
+/// A waypoint's `reach` (how far out of reach it is) as a phrase for the report.
+std::string reach_phrase(const nlohmann::ordered_json& reach);
+/// One of violations_json's objects as a sentence.
+std::string violation_sentence(const nlohmann::ordered_json& violation);
+/// result.json's `reach` of a waypoint with that shortfall.
+nlohmann::ordered_json reach_json(const evaluate::Problem& problem, const kinematics::ReachShortfall& reach);
 
 /// The result document for grasp `g` of the context's order, with `report` its detailed
 /// evaluation.

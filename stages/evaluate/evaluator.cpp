@@ -297,7 +297,10 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
     if (!q) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
-      if (wp) wp->status = WaypointStatus::unreachable;
+      if (wp) {
+        wp->status = WaypointStatus::unreachable;
+        wp->reach = kinematics::reach_shortfall(p.robot(), s.tcp[i]);
+      }
       continue;
     }
     seed = *q;
@@ -310,6 +313,7 @@ Evaluation evaluate_single_ik(State& s, const frame::GridGrasp& g, GraspReport* 
       if (wp) {
         wp->status = WaypointStatus::colliding;
         wp->contact = model.describe(contact);
+        wp->pair = contact;
       }
       continue;
     }
@@ -456,6 +460,7 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
         if (free == 0) {
           report->waypoints[i].status = WaypointStatus::colliding;
           report->waypoints[i].contact = model.describe(first_contact);
+          report->waypoints[i].pair = first_contact;
         }
       }
     }
@@ -572,7 +577,10 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
   if (report) {
     for (std::size_t i = 0; i < n; ++i) {
       report->waypoints[i].ik_solutions = s.layer_begin[i + 1] - s.layer_begin[i];
-      if (report->waypoints[i].ik_solutions == 0) report->waypoints[i].status = WaypointStatus::unreachable;
+      if (report->waypoints[i].ik_solutions == 0) {
+        report->waypoints[i].status = WaypointStatus::unreachable;
+        report->waypoints[i].reach = kinematics::reach_shortfall(problem.robot(), s.tcp[i]);
+      }
     }
   }
 
@@ -589,6 +597,29 @@ Evaluation evaluate(const Problem& problem, EvaluationWorkspace& workspace,
         [&](int i, int u, int v) { return s.graph.usable(static_cast<std::size_t>(i), u, v); }, s.path_workspace, path);
   };
   return search_ik_graph(s, s.graph, search, g, options, cost, report);
+}
+
+void colliding_pairs(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
+                     std::span<const WaypointStatus> statuses, bool single_ik, std::span<collision::Contact> contacts) {
+  State& s = detail::WorkspaceAccess::state(workspace);
+  const auto last = std::find(statuses.rbegin(), statuses.rend(), WaypointStatus::colliding);
+  if (last == statuses.rend()) return;
+  const std::size_t end = static_cast<std::size_t>(statuses.rend() - last);  // one past the last colliding
+  fill_poses(s, g, nullptr);
+  kinematics::Joints seed = problem.home();
+  for (std::size_t i = 0; i < end; ++i) {
+    const bool colliding = statuses[i] == WaypointStatus::colliding;
+    if (single_ik) {
+      // The numeric chain as evaluate_single_ik follows it: each solution seeds the next.
+      const auto q = kinematics::numeric_ik(problem.robot(), s.tcp[i], seed);
+      if (!q) continue;
+      seed = *q;
+      if (colliding) s.collision.configuration_free(*q, waypoint_phase(i), &contacts[i]);
+    } else if (colliding) {
+      kinematics::solve_ik(problem.robot(), s.tcp[i], s.ik);
+      if (s.ik.count > 0) s.collision.configuration_free(s.ik.q[0], waypoint_phase(i), &contacts[i]);
+    }
+  }
 }
 
 ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp& g, const kinematics::Joints& grasp_q,

@@ -96,6 +96,9 @@ struct WaypointReport {
   int ik_solutions = 0;       ///< within the joint limits
   int free_solutions = 0;     ///< of those, collision-free
   std::string contact;        ///< a colliding pair when status is colliding
+  collision::Contact pair;    ///< that pair and its clearance (colliding waypoints)
+  /// Why an unreachable waypoint has no solution, and by how much (kinematics/ik.hpp).
+  kinematics::ReachShortfall reach;
   Eigen::Isometry3d pipe_pose = Eigen::Isometry3d::Identity();  ///< A_p,i (world, m)
   Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();   ///< T_e,i (world, m)
   kinematics::Joints joints;     ///< on the chosen path (feasible grasps)
@@ -236,6 +239,14 @@ ApproachRequest approach_request(const Problem& problem, const frame::GridGrasp&
 /// what evaluate() plans for its report, for callers that have the path but no evaluation.
 ApproachRetreat plan_approach_retreat(const Problem& problem, const frame::GridGrasp& g,
                                       const kinematics::Joints& grasp_q, const kinematics::Joints& release_q);
+
+/// The pair that blocks each colliding waypoint of grasp `g`, whose statuses an evaluation
+/// found: for every i with statuses[i] colliding, contacts[i] becomes the first failing pair of
+/// waypoint i's first IK solution (single IK: its numeric solution) — the pair evaluate()'s
+/// report names; the other entries are left alone. One IK solve and one configuration check per
+/// colliding waypoint (single IK: the numeric chain up to the last of them).
+void colliding_pairs(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
+                     std::span<const WaypointStatus> statuses, bool single_ik, std::span<collision::Contact> contacts);
 
 /// Evaluates grasp `g` of the problem's grid. Fills `report` when given (slower: it also
 /// records per-waypoint diagnostics and, for infeasible grasps, checks every waypoint's

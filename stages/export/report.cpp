@@ -330,6 +330,49 @@ std::string view_3d(const ReportScene& scene) {
   return h.str();
 }
 
+std::string percent(std::uint64_t count, std::uint64_t of) {
+  return of == 0 ? "0%" : fixed(100.0 * static_cast<double>(count) / static_cast<double>(of), 1) + "%";
+}
+
+// What blocks the order: a table per cause, shares of the grasps evaluated in full.
+void render_blocking(std::ostringstream& h, const ReportBlocking& b) {
+  h << "<h2>What blocks the order</h2>\n<p id=\"blocking-summary\">Of " << b.grasps
+    << " grasps the search evaluated in full, " << b.infeasible << " (" << percent(b.infeasible, b.grasps)
+    << ") are infeasible";
+  if (b.gripper_cannot_hold > 0) {
+    h << "; " << b.gripper_cannot_hold << " on a section the gripper cannot close on";
+  }
+  if (b.approach_failed > 0) h << "; " << b.approach_failed << " with a failed approach or retreat";
+  h << ".</p>\n<table id=\"blocking-waypoints\">\n<tr><th>waypoint</th><th>unreachable</th><th>colliding</th></tr>\n";
+  for (std::size_t i = 0; i < b.waypoints.size(); ++i) {
+    const auto& w = b.waypoints[i];
+    if (w.unreachable == 0 && w.colliding == 0) continue;
+    h << "<tr><td>" << i << "</td><td>" << w.unreachable << " (" << percent(w.unreachable, b.grasps) << ")</td><td>"
+      << w.colliding << " (" << percent(w.colliding, b.grasps) << ")</td></tr>\n";
+  }
+  h << "</table>\n";
+  auto counts = [&](const char* id, const char* what, const std::vector<ReportBlocking::Count>& rows) {
+    if (rows.empty()) return;
+    h << "<table id=\"" << id << "\">\n<tr><th>" << what << "</th><th>grasps</th></tr>\n";
+    for (const auto& row : rows) {
+      h << "<tr><td>" << html_escape(row.name) << "</td><td>" << row.grasps << " (" << percent(row.grasps, b.grasps)
+        << ")</td></tr>\n";
+    }
+    h << "</table>\n";
+  };
+  counts("blocking-pairs", "colliding pair (first pair of a colliding waypoint's first IK solution)", b.pairs);
+  if (b.pairs_total > b.pairs.size()) {
+    h << "<p>" << b.pairs_total - b.pairs.size() << " more pairs block fewer grasps.</p>\n";
+  }
+  counts("blocking-segments", "segment cut (every remaining path collides)", b.segments_cut);
+  if (!b.nearest_miss.empty()) {
+    h << "<p id=\"nearest-miss\">Nearest miss: " << html_escape(b.nearest_miss) << ", constraint cost "
+      << b.nearest_miss_cost << ":</p>\n<ul>\n";
+    for (const auto& v : b.nearest_miss_violations) h << "<li>" << html_escape(v) << "</li>\n";
+    h << "</ul>\n";
+  }
+}
+
 }  // namespace
 
 double sag_scale(const ReportPipe& pipe) {
@@ -402,16 +445,19 @@ std::string render_report_html(const ReportData& d) {
                                 fixed(w.pipe_rpy_deg[2], 1) + "&#176;; TCP at " + mm_point(w.tcp_position_m) + ", " +
                                 fixed(w.tcp_from_base_m * 1000.0, 0) + " mm from the robot's base)";
       if (w.status == "unreachable") {
-        h << "<li>waypoint " << i << ": unreachable (no IK solution within the joint limits)" << where << "</li>\n";
+        h << "<li>waypoint " << i << ": unreachable (no IK solution within the joint limits"
+          << (w.reach.empty() ? "" : ": " + html_escape(w.reach)) << ")" << where << "</li>\n";
       } else if (w.status == "colliding") {
         h << "<li>waypoint " << i << ": every one of " << w.ik_solutions << " IK solutions collides, e.g. "
-          << html_escape(w.contact) << where << "</li>\n";
+          << html_escape(w.contact) << ", clearance " << fixed(w.contact_distance_mm, 1) << " mm" << where << "</li>\n";
       }
     }
     for (const auto& cut : d.cut_segments) h << "<li>" << html_escape(cut) << "</li>\n";
     if (d.approach_status == "failed") h << "<li>" << html_escape(d.approach_failure) << "</li>\n";
     h << "</ul>\n";
   }
+
+  if (d.blocking) render_blocking(h, *d.blocking);
 
   h << "<h2>Waypoints</h2>\n<table id=\"waypoints\">\n<tr><th>#</th><th>status</th><th>IK</th><th>free</th>";
   std::size_t tabled = 0;

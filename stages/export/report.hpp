@@ -42,6 +42,30 @@ struct ReportWaypoint {
   /// and the TCP the grasp puts there (world, m), with its distance from the robot's base.
   Vec3 pipe_position_m{}, pipe_rpy_deg{}, tcp_position_m{};
   double tcp_from_base_m = 0;
+  /// How far out of reach an unreachable waypoint is, as a phrase ("1953.4 mm beyond the
+  /// arm's reach"); the colliding pair's clearance (colliding waypoints).
+  std::string reach;
+  double contact_distance_mm = 0;
+};
+
+/// What blocks an order: why the grasps the search evaluated in full failed (result.json's
+/// `blocking`).
+struct ReportBlocking {
+  std::uint64_t grasps = 0, infeasible = 0, gripper_cannot_hold = 0, approach_failed = 0;
+  struct Waypoint {
+    std::uint64_t unreachable = 0, colliding = 0;
+  };
+  std::vector<Waypoint> waypoints;
+  struct Count {
+    std::string name;
+    std::uint64_t grasps = 0;
+  };
+  std::vector<Count> segments_cut;
+  std::vector<Count> pairs;  ///< those that block most, most first
+  std::uint64_t pairs_total = 0;
+  std::string nearest_miss;  ///< its grasp label; empty when every grasp was feasible
+  int nearest_miss_cost = 0;
+  std::vector<std::string> nearest_miss_violations;
 };
 
 /// One objective of the cost, as the report names it.
@@ -123,6 +147,7 @@ struct ReportData {
   std::vector<ReportTracePoint> trace;
   ReportPipe pipe;
   std::vector<std::string> program_files;  ///< files written next to the report, by name
+  std::optional<ReportBlocking> blocking;
   ReportScene scene;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/pose.hpp"
 
@@ -78,13 +79,22 @@ void opw_wrist(const OpwModel& m, double t1, double c1, double s1, double t2, do
 // shoulder branch; sin δ and cos δ of the elbow angle, since sin(−δ) = −sin δ, cos(−δ) = cos δ
 // and atan2(−y, x) = −atan2(y, x) exactly in IEEE arithmetic as glibc rounds them; and for
 // b = 0 the shoulder offsets atan2(0, ±n), which are exactly 0 and π.
-void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+// The reach excess analytic_reach_excess reports: the least over the branches a solve drops.
+struct ReachExcess {
+  double metres = std::numeric_limits<double>::infinity();
+  void add(double excess) { metres = std::min(metres, std::max(0.0, excess)); }
+};
+
+void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess) {
   const OpwParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d c = pose.translation() - p.c4 * r.col(2);  // wrist centre
   double n2 = c.x() * c.x() + c.y() * c.y() - p.b * p.b;
   if (n2 < 0.0) {
-    if (n2 < -kDomainTolerance * std::max(1.0, p.b * p.b)) return;
+    if (n2 < -kDomainTolerance * std::max(1.0, p.b * p.b)) {
+      if (excess) excess->add(std::fabs(p.b) - std::hypot(c.x(), c.y()));
+      return;
+    }
     n2 = 0.0;
   }
   const double n = std::sqrt(n2);
@@ -101,7 +111,11 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
   for (int i = 0; i < 2; ++i) {
     const double s2 = ux[i] * ux[i] + uz * uz;
     double cos_delta = (s2 - p.c2 * p.c2 - k2) / (2.0 * p.c2 * k);
-    if (!clamp_unit(cos_delta)) continue;
+    if (!clamp_unit(cos_delta)) {
+      // The wrist centre lies outside the annulus of radii |c2 − k| and c2 + k about axis 2.
+      if (excess) excess->add(std::max(std::fabs(p.c2 - k) - std::sqrt(s2), std::sqrt(s2) - (p.c2 + k)));
+      continue;
+    }
     const double d = std::acos(cos_delta);
     const double reach_angle = std::atan2(ux[i], uz);
     const double elbow = std::atan2(k * std::sin(d), p.c2 + k * std::cos(d));
@@ -171,7 +185,7 @@ double ur_singular_wrist(const UrParameters& p, double s1, double c1, const Eige
   return std::atan2(-z4.dot(r.col(0)), -z4.dot(r.col(1)));
 }
 
-void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out) {
+void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess) {
   const UrParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d& pos = pose.translation();
@@ -179,7 +193,11 @@ void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions&
   const Eigen::Vector3d p5 = pos - p.d6 * r.col(2);
   const double radius = std::sqrt(p5.x() * p5.x() + p5.y() * p5.y());
   double ratio = radius > 0.0 ? p.d4 / radius : 2.0;
-  if (!clamp_unit(ratio)) return;
+  if (!clamp_unit(ratio)) {
+    // Axis 5's origin is nearer axis 1 than the shoulder offset d4 allows.
+    if (excess) excess->add(std::fabs(p.d4) - radius);
+    return;
+  }
   const double phi = std::atan2(p5.y(), p5.x());
   const double psi = std::acos(ratio);
   for (const double t1 : {phi + psi + 0.5 * kPi, phi - psi + 0.5 * kPi}) {
@@ -202,7 +220,15 @@ void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions&
                                     dh(t5, p.d5, 0.0, 0.0, -1.0).inverse(Eigen::Isometry);
       const double x = t14.translation().x(), y = t14.translation().y();
       double cos3 = (x * x + y * y - p.a2 * p.a2 - p.a3 * p.a3) / (2.0 * p.a2 * p.a3);
-      if (!clamp_unit(cos3)) continue;
+      if (!clamp_unit(cos3)) {
+        // The wrist-1 point lies outside the annulus of radii ||a2| − |a3|| and |a2| + |a3|.
+        if (excess) {
+          const double distance = std::hypot(x, y);
+          excess->add(std::max(std::fabs(std::fabs(p.a2) - std::fabs(p.a3)) - distance,
+                               distance - (std::fabs(p.a2) + std::fabs(p.a3))));
+        }
+        continue;
+      }
       const double a3 = std::acos(cos3);
       const double t234 = std::atan2(t14.linear()(1, 0), t14.linear()(0, 0));
       for (const double t3 : {a3, -a3}) {
@@ -237,7 +263,14 @@ Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const ArmJoints& 
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       AnalyticSolutions& out) noexcept {
   out.count = 0;
-  std::visit([&](const auto& m) { inverse(m, base_T_flange, out); }, model);
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, nullptr); }, model);
+}
+
+double analytic_reach_excess(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange) noexcept {
+  AnalyticSolutions out;
+  ReachExcess excess;
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, &excess); }, model);
+  return out.count > 0 ? 0.0 : excess.metres;
 }
 
 const char* family_name(const AnalyticModel& model) noexcept {

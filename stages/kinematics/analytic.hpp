@@ -70,6 +70,17 @@ struct AnalyticSolutions {
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       AnalyticSolutions& out) noexcept;
 
+/// How far the end-frame pose `base_T_flange` is out of the arm's reach (m): 0 when the closed
+/// form has a branch for it (analytic_inverse's count > 0), else the least distance, over the
+/// branches it drops, by which the point the shoulder and elbow must place misses the annulus
+/// they reach in the arm's plane. OPW: the wrist centre (c4 behind the flange) against radii
+/// |c2 − k| and c2 + k about axis 2, k = √(a2² + c3²), for the arm facing it and reaching over
+/// backwards. UR: first axis 5's origin (d6 behind the flange), at least |d4| from axis 1; then
+/// the wrist-1 point against radii ||a2| − |a3|| and |a2| + |a3| about axis 2. With the TCP's
+/// orientation kept, the TCP must move at least this far for the pose to be reachable (the
+/// point moves with it); infinity only if every branch failed for another reason.
+double analytic_reach_excess(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange) noexcept;
+
 /// Wraps an angle into (−π, π]. Meant for angles within a few turns of 0 (loop-based).
 double wrap_to_pi(double angle) noexcept;
 

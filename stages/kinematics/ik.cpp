@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/pose.hpp"
 
@@ -100,6 +101,38 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
       if (j < 0) break;
     }
   }
+}
+
+ReachShortfall reach_shortfall(const Robot& robot, const Eigen::Isometry3d& world_T_tcp) noexcept {
+  ReachShortfall shortfall;
+  const Eigen::Isometry3d base_T_flange = robot.base_T_world() * world_T_tcp * robot.tcp_T_flange();
+  shortfall.beyond_reach_m = analytic_reach_excess(robot.analytic_model(), base_T_flange);
+  if (shortfall.beyond_reach_m > 0) return shortfall;
+  AnalyticSolutions raw;
+  analytic_inverse(robot.analytic_model(), base_T_flange, raw);
+  double best = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < raw.count; ++s) {
+    double worst = 0;
+    int worst_joint = 0;
+    for (std::size_t j = 0; j < kArmJoints; ++j) {
+      const JointLimit& lim = robot.joints()[j].limit;
+      const double a = raw.q[static_cast<std::size_t>(s)][j];
+      // The first value a + 2πk at or above the lower limit, and the one a turn below it.
+      const double above = a + kTwoPi * std::ceil((lim.lower - a) / kTwoPi);
+      const double outside = above <= lim.upper ? 0.0 : std::min(above - lim.upper, lim.lower - (above - kTwoPi));
+      if (outside > worst) {
+        worst = outside;
+        worst_joint = static_cast<int>(j);
+      }
+    }
+    if (worst < best) {
+      best = worst;
+      shortfall.joint = worst_joint;
+    }
+  }
+  if (!(best > kLimitTolerance)) return ReachShortfall{};
+  shortfall.beyond_limit_rad = best;
+  return shortfall;
 }
 
 std::optional<Joints> numeric_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,

@@ -56,6 +56,20 @@ inline constexpr double kDuplicateTolerance = 1e-6;
 /// singularities and never worse than the analytic model's agreement with the URDF (1e-9).
 void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out) noexcept;
 
+/// Why solve_ik finds no configuration for a pose, and by how much.
+struct ReachShortfall {
+  /// analytic_reach_excess of the pose: > 0 when the arm cannot reach it at all.
+  double beyond_reach_m = 0;
+  /// When it can (beyond_reach_m = 0) but no branch fits the joint limits: the branch nearest
+  /// to fitting, as the least over the branches of the largest angle by which one of its
+  /// joints lies outside its range (whole turns allowed), and that joint's index. −1 and 0
+  /// when some branch fits (the pose has an IK solution).
+  int joint = -1;
+  double beyond_limit_rad = 0;
+};
+/// The shortfall of world_T_tcp (a rigid transform), computed in closed form as solve_ik is.
+ReachShortfall reach_shortfall(const Robot& robot, const Eigen::Isometry3d& world_T_tcp) noexcept;
+
 struct NumericIkOptions {
   int max_iterations = 200;
   double position_tolerance = 1e-10;     ///< m, at the TCP

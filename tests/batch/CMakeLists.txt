@@ -25,6 +25,7 @@ if(TARGET pipegrasp)
   pipegrasp_add_test(order_run_cache_tests
     SOURCES order_run_cache_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/order_run.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/cache_keys.cpp ${PROJECT_SOURCE_DIR}/pipeline/order_context.cpp
+            ${PROJECT_SOURCE_DIR}/pipeline/result_json.cpp
     LIBS pipegrasp_cache pipegrasp_parse pipegrasp_kinematics pipegrasp_collision
          pipegrasp_fea pipegrasp_evaluate pipegrasp_optimise pipegrasp_export nlohmann_json::nlohmann_json)
   target_include_directories(order_run_cache_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
