@@ -444,8 +444,9 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
       int free = 0;
       collision::Contact first_contact;
       for (int v = 0; v < graph.width(i); ++v) {
+        // The pair named is the first solution's (colliding_pairs finds the same one).
         const bool passes = graph.vertex_passes(
-            i, v, [&](std::size_t, int) { return vertex_free(s, i, v, free == 0 ? &first_contact : nullptr); });
+            i, v, [&](std::size_t, int) { return vertex_free(s, i, v, v == 0 ? &first_contact : nullptr); });
         if (passes) {
           ++free;
           if (!report) break;

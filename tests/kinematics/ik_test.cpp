@@ -263,6 +263,78 @@ TEST_P(IkTest, NumericIkFailsWhenOnlyOutsideTheLimits) {
   }
 }
 
+TEST_P(IkTest, ReachShortfallIsHowFarTheArmFallsShort) {
+  const Robot& r = robot();
+  const AnalyticModel& m = r.analytic_model();
+  const OpwModel* opw = std::get_if<OpwModel>(&m);
+  const double stretched = opw ? -std::atan2(opw->geometry.a2, opw->geometry.c3) : 0.0;
+  std::mt19937_64 rng(27);
+  int pushed = 0;
+  for (int n = 0; n < 100; ++n) {
+    const Joints q = with_model_angle(test::random_joints(r, rng), 2, stretched);
+    const Eigen::Isometry3d flange = analytic_forward(m, q.arm());
+    EXPECT_EQ(analytic_reach_excess(m, flange), 0.0);
+    if (!opw) continue;
+    // The stretched arm facing its wrist centre pushed straight out along shoulder → wrist
+    // centre, orientation kept: the wrist centre lies exactly `push` beyond c2 + k, and the
+    // shoulder on the far side of axis 1 is farther still.
+    const OpwParameters& p = opw->geometry;
+    const Eigen::Vector3d wrist = flange.translation() - p.c4 * flange.linear().col(2);
+    const double t1 = opw->sign[0] * q[0] - opw->offset[0];
+    const Eigen::Vector3d radial(std::cos(t1), std::sin(t1), 0.0);
+    const Eigen::Vector3d shoulder = Eigen::AngleAxisd(t1, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(p.a1, p.b, p.c1);
+    for (const double push : {1e-3, 0.1, 2.0}) {
+      Eigen::Isometry3d beyond = flange;
+      beyond.translation() += push * (wrist - shoulder).normalized();
+      if (radial.dot(beyond.translation() - p.c4 * beyond.linear().col(2)) <= 0) continue;  // reaching over
+      AnalyticSolutions raw;
+      analytic_inverse(m, beyond, raw);
+      if (raw.count > 0) continue;  // the other shoulder branch still reaches it
+      ++pushed;
+      EXPECT_NEAR(analytic_reach_excess(m, beyond), push, 1e-9) << test::to_string(q);
+      const Eigen::Isometry3d tcp = r.world_T_base() * beyond * r.flange_T_tcp();
+      const ReachShortfall shortfall = reach_shortfall(r, tcp);
+      EXPECT_NEAR(shortfall.beyond_reach_m, push, 1e-9);
+      EXPECT_EQ(shortfall.joint, -1);
+    }
+  }
+  if (opw) {
+    EXPECT_GT(pushed, 30);
+  }
+  // Far away from the base in any direction: at least as far beyond as the distance tells.
+  Eigen::Isometry3d far = r.tcp_pose(r.zero_configuration());
+  far.translation() += Eigen::Vector3d(10, 0, 0);
+  EXPECT_GT(reach_shortfall(r, far).beyond_reach_m, 5.0);
+}
+
+TEST_P(IkTest, ReachShortfallNamesTheJointBeyondItsLimit) {
+  const Robot& r = robot();
+  std::mt19937_64 rng(28);
+  int tested = 0;
+  for (int n = 0; n < 2000 && tested < 20; ++n) {
+    Joints q = test::random_joints(r, rng, 0.01);
+    const Eigen::Isometry3d reachable = r.tcp_pose(q);
+    const ReachShortfall none = reach_shortfall(r, reachable);
+    EXPECT_EQ(none.beyond_reach_m, 0.0);
+    EXPECT_EQ(none.joint, -1);
+    EXPECT_EQ(none.beyond_limit_rad, 0.0);
+    q[1] = r.joints()[1].limit.upper + 0.3;
+    const Eigen::Isometry3d target = r.tcp_pose(q);
+    solve_ik(r, target, *solutions_);
+    if (solutions_->count != 0) continue;
+    ++tested;
+    // q itself misses by 0.3 rad at joint 1; the nearest branch by no more.
+    const ReachShortfall shortfall = reach_shortfall(r, target);
+    EXPECT_EQ(shortfall.beyond_reach_m, 0.0);
+    EXPECT_GE(shortfall.joint, 0);
+    EXPECT_GT(shortfall.beyond_limit_rad, 0.0);
+    EXPECT_LE(shortfall.beyond_limit_rad, 0.3 + 1e-9) << test::to_string(q);
+  }
+  if (r.joints()[1].limit.upper - r.joints()[1].limit.lower < 2 * kPi) {
+    EXPECT_GT(tested, 0);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(kinematics, IkTest,
                          ::testing::Values("abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e"));
 
