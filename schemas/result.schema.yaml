@@ -24,6 +24,21 @@ $defs:
       len_mm: {type: number, minimum: 0}
       phi_deg: {type: number, minimum: -180, exclusiveMaximum: 180}
       theta_deg: {enum: [0, 180]}
+  reach:
+    description: >-
+      How far out of reach an unreachable waypoint is: beyond_reach_mm, how far the point the
+      arm's shoulder and elbow must place (OPW: the wrist centre; UR: axis 5's origin, then the
+      wrist-1 point) lies outside the annulus they reach, the least over the arm's branches (the
+      TCP, its orientation kept, must move at least that far); when 0, the joint whose limit the
+      nearest branch exceeds and by how much (absent when every branch fits: a single-IK
+      waypoint whose numeric IK did not converge).
+    type: object
+    additionalProperties: false
+    required: [beyond_reach_mm]
+    properties:
+      beyond_reach_mm: {type: number, minimum: 0}
+      joint: {type: string}
+      beyond_limit_deg: {type: number, minimum: 0}
   cost:
     type: object
     additionalProperties: false
@@ -72,6 +87,10 @@ properties:
       properties:
         status: {enum: [ok, unreachable, colliding]}
         contact: {type: string}
+        contact_distance_mm:
+          description: "the colliding pair's clearance (colliding waypoints; 0 when the bodies intersect)"
+          type: number
+        reach: {$ref: "#/$defs/reach"}
         ik_solutions: {type: integer, minimum: 0}
         free_solutions: {type: integer, minimum: 0}
         pipe_pose: {$ref: "#/$defs/matrix4"}
@@ -169,3 +188,75 @@ properties:
       feasible: {type: integer}
       feasible_share: {type: number}
       regions: {type: array, items: {type: integer}}
+  blocking:
+    description: >-
+      What blocks the order (an infeasible order, or any with `run --survey`): why the grasps the
+      search evaluated in full failed, each grasp counted once per cause, shares of `grasps`.
+      A colliding waypoint's pair is the first failing pair of its first IK solution.
+    type: object
+    additionalProperties: false
+    required: [grasps, infeasible, waypoints, segments_cut, pairs, pairs_total, gripper_cannot_hold,
+               approach_failed, nearest_miss]
+    properties:
+      grasps: {description: "grasps evaluated in full (sent without a cutoff, or all with --survey)", type: integer}
+      infeasible: {type: integer}
+      waypoints:
+        description: "every waypoint: the grasps it made unreachable (no IK solution) or colliding (every solution collides)"
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [waypoint, unreachable, unreachable_share, colliding, colliding_share]
+          properties:
+            waypoint: {type: integer}
+            unreachable: {type: integer}
+            unreachable_share: {type: number}
+            colliding: {type: integer}
+            colliding_share: {type: number}
+      segments_cut:
+        description: "the segments some grasp had cut (every remaining path collides there), with their counts"
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [segment, grasps, share]
+          properties:
+            segment: {type: string}
+            grasps: {type: integer}
+            share: {type: number}
+      pairs:
+        description: "the ten pairs that block most grasps (then most waypoints, then by name)"
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [pair, grasps, share, waypoints]
+          properties:
+            pair: {type: string}
+            grasps: {description: "grasps in which it blocked at least one waypoint", type: integer}
+            share: {type: number}
+            waypoints: {description: "(grasp, waypoint) occurrences", type: integer}
+      pairs_total: {description: "how many distinct pairs blocked some waypoint", type: integer}
+      gripper_cannot_hold: {description: "grasps on a section the gripper cannot close on", type: integer}
+      approach_failed: {type: integer}
+      nearest_miss:
+        description: "the best infeasible grasp by Deb's rules (ties: the lower grid index) and its violations; null when none was infeasible"
+        type: [object, "null"]
+        additionalProperties: false
+        required: [grasp, constraint_cost, violations]
+        properties:
+          grasp: {type: string}
+          constraint_cost: {type: integer}
+          violations:
+            type: array
+            items:
+              type: object
+              additionalProperties: false
+              required: [kind]
+              properties:
+                kind: {enum: [grasp, unreachable, colliding, cut_segment, approach]}
+                waypoint: {type: integer}
+                reach: {$ref: "#/$defs/reach"}
+                pair: {type: string}
+                distance_mm: {type: number}
+                what: {type: string}

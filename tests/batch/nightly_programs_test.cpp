@@ -148,4 +148,23 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
   EXPECT_EQ(robots_with_feasible_order, shipped) << "every shipped robot needs a feasible nightly order";
 }
 
+TEST_F(NightlyPrograms, TheInfeasibleOrderSaysWhatBlocksIt) {
+  // jobs/nightly/pipe1-out-of-reach.yaml: the release pose 3.5 m from the robot's mount.
+  const auto result = nlohmann::json::parse(read_file(out_ / "pipe1-out-of-reach" / "result.json"));
+  ASSERT_EQ(result["status"], "infeasible");
+  const auto& b = result["blocking"];
+  EXPECT_EQ(b["grasps"], result["evaluations"]);
+  ASSERT_EQ(b["waypoints"].size(), 11u);
+  EXPECT_EQ(b["waypoints"][10]["unreachable"], b["grasps"]);
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_LT(b["waypoints"][i]["unreachable_share"].get<double>(), 0.5) << i;
+  EXPECT_GT(b["pairs"].size(), 0u);
+  // The release pose's TCP is some 2.2 m beyond the IRB 2400's reach.
+  const double beyond = result["waypoints"][10]["reach"]["beyond_reach_mm"].get<double>();
+  EXPECT_GT(beyond, 1500);
+  EXPECT_LT(beyond, 3500);
+  const std::string report = read_file(out_ / "pipe1-out-of-reach" / "report.html");
+  EXPECT_NE(report.find("id=\"blocking-waypoints\""), std::string::npos);
+  EXPECT_NE(report.find("mm beyond the arm&#39;s reach"), std::string::npos) << "the report says how far out of reach";
+}
+
 }  // namespace

@@ -105,6 +105,60 @@ TEST_F(Run, AnOrderWithoutFeasibleGraspIsAnAnswer) {
   EXPECT_GE(n["constraint_cost"].get<int>(), 2);
   EXPECT_EQ(n["waypoints"].back()["status"], "unreachable");
   EXPECT_TRUE(n["cost"]["total"].is_null());
+
+  // What blocks it: every grasp the search evaluated, the last waypoint for each of them.
+  const nlohmann::json& b = n["blocking"];
+  EXPECT_EQ(b["grasps"], n["evaluations"]);
+  EXPECT_EQ(b["infeasible"], b["grasps"]);
+  EXPECT_EQ(b["waypoints"].size(), n["waypoints"].size());
+  EXPECT_EQ(b["waypoints"].back()["unreachable"], b["grasps"]);
+  EXPECT_EQ(b["waypoints"].back()["unreachable_share"], 1.0);
+  std::uint64_t colliding = 0, pair_waypoints = 0;
+  for (const auto& w : b["waypoints"]) colliding += w["colliding"].get<std::uint64_t>();
+  for (const auto& p : b["pairs"]) pair_waypoints += p["waypoints"].get<std::uint64_t>();
+  EXPECT_LE(pair_waypoints, colliding);
+  if (b["pairs_total"].get<std::size_t>() <= b["pairs"].size()) {
+    EXPECT_EQ(pair_waypoints, colliding);  // every colliding waypoint has its pair
+  }
+  EXPECT_EQ(b["nearest_miss"]["grasp"], n["grasp"]["label"]);
+  EXPECT_EQ(b["nearest_miss"]["constraint_cost"], n["constraint_cost"]);
+  bool far = false;
+  for (const auto& v : b["nearest_miss"]["violations"]) {
+    if (v["kind"] == "unreachable" && v["waypoint"] == n["waypoints"].size() - 1) {
+      // The pose is about 8.7 m from the robot: far beyond an IRB 2400's 1.55 m.
+      far = v["reach"]["beyond_reach_mm"].get<double>() > 5000;
+    }
+  }
+  EXPECT_TRUE(far) << b["nearest_miss"].dump();
+  EXPECT_EQ(n["waypoints"].back()["reach"], b["nearest_miss"]["violations"].back()["reach"]);
+  EXPECT_NE(read_file(work_ / "n" / "pipe1-fiab" / "report.html").find("What blocks the order"), std::string::npos);
+  // The same for any thread count, with a cold or a warm cache.
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out t1 --threads 1 --cache off"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out cold --threads 2 --cache c.sqlite"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out warm --threads 2 --cache c.sqlite"), 0);
+  EXPECT_EQ(result("t1")["blocking"], b);
+  EXPECT_EQ(result("cold")["blocking"], b);
+  EXPECT_EQ(result("warm")["blocking"], b);
+}
+
+TEST_F(Run, SurveySaysWhatBlocksAFeasibleOrderAndChangesNothingElse) {
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out plain --cache off"), 0) << read_file(work_ / "stderr.txt");
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out survey --survey --cache off --threads 1"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out survey2 --survey --cache s.sqlite --threads 2"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out survey3 --survey --cache s.sqlite --threads 2"), 0);
+  nlohmann::json plain = result("plain"), survey = result("survey");
+  EXPECT_FALSE(plain.contains("blocking"));
+  ASSERT_TRUE(survey.contains("blocking"));
+  EXPECT_EQ(survey["status"], "best_found");
+  const nlohmann::json& b = survey["blocking"];
+  EXPECT_EQ(b["grasps"], survey["evaluations"]);  // every grasp evaluated in full
+  EXPECT_LT(b["infeasible"].get<int>(), b["grasps"].get<int>());
+  EXPECT_FALSE(b["nearest_miss"].is_null());
+  EXPECT_GT(b["nearest_miss"]["violations"].size(), 0u);
+  EXPECT_EQ(result("survey2")["blocking"], b);
+  EXPECT_EQ(result("survey3")["blocking"], b);
+  survey.erase("blocking");
+  EXPECT_EQ(survey, plain);
 }
 
 TEST_F(Run, BadGraspLabelsAreBadInput) {
