@@ -56,6 +56,13 @@ std::string cut_to_width(const std::string& text, int columns) {
   return text.substr(0, prefix_bytes(text, static_cast<std::size_t>(columns - 1))) + "\u2026";
 }
 
+std::string cut_front_to_width(const std::string& text, int columns) {
+  const std::size_t n = code_points(text);
+  if (columns < 1) return std::string();
+  if (n <= static_cast<std::size_t>(columns)) return text;
+  return "\u2026" + text.substr(prefix_bytes(text, n - static_cast<std::size_t>(columns - 1)));
+}
+
 // std::cerr's buffer while the block is up: whole lines go above it.
 class BatchProgress::Router : public std::streambuf {
  public:
@@ -199,7 +206,10 @@ void BatchProgress::draw() {
   const int width = columns();
   std::string text;
   for (const auto& [slot, order] : running_) {
-    text += cut_to_width("  " + order.first + " (" + std::to_string(order.second) + " evaluations)", width) + "\n";
+    // A long name loses its beginning: its end tells the files of a directory apart.
+    const std::string count = " (" + std::to_string(order.second) + " evaluations)";
+    const int room = width - 2 - static_cast<int>(code_points(count));
+    text += cut_to_width("  " + cut_front_to_width(order.first, std::max(room, 1)) + count, width) + "\n";
   }
   text += cut_to_width(bar_line(), width);
   out_->sputn(text.data(), static_cast<std::streamsize>(text.size()));

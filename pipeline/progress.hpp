@@ -1,8 +1,8 @@
 #pragma once
 // Batch progress on stderr.
 //
-// On a terminal a status block stays on the last lines: one line per running order (its file
-// and evaluations so far) and the bar (orders done, elapsed time, estimate). Each line is cut
+// On a terminal a status block stays on the last lines: one line per running order (its file,
+// losing its beginning when too long, and its evaluations so far) and the bar (orders done, elapsed time, estimate). Each line is cut
 // to the terminal's width less one column (TIOCGWINSZ, else $COLUMNS, else 80), so that
 // nothing ever wraps and the block can be redrawn in place. What is written to std::cerr
 // meanwhile (warnings) and one line per finished order (file, status, grasp, counts, time)
@@ -25,8 +25,10 @@ namespace pipegrasp::cli {
 /// The width of the terminal on file descriptor `fd`: TIOCGWINSZ, else $COLUMNS, else 80.
 int terminal_width(int fd);
 
-/// `text` cut to at most `columns` characters (UTF-8 code points), "…" marking a cut.
+/// `text` cut to at most `columns` characters (UTF-8 code points), "…" marking a cut: at the
+/// end, or at the front.
 std::string cut_to_width(const std::string& text, int columns);
+std::string cut_front_to_width(const std::string& text, int columns);
 
 class BatchProgress {
  public:

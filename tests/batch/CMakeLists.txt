@@ -21,6 +21,12 @@ if(TARGET pipegrasp)
     LIBS pipegrasp_cache pipegrasp_parse pipegrasp_kinematics pipegrasp_collision
          pipegrasp_fea pipegrasp_evaluate pipegrasp_export)
   target_include_directories(cache_key_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+  # The batch progress on an emulated terminal: compiled from pipeline/.
+  pipegrasp_add_test(progress_tests SOURCES progress_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/progress.cpp)
+  target_include_directories(progress_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+  # The real batch on a pseudo-terminal 80 columns wide (--jobs 2), and on a pipe.
+  add_test(NAME batch.progress_on_a_terminal
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress_pty_test.py $<TARGET_FILE:pipegrasp> ${PROJECT_SOURCE_DIR})
   # run_order with a store: which records of each kind a run reads and writes.
   pipegrasp_add_test(order_run_cache_tests
     SOURCES order_run_cache_test.cpp ${PROJECT_SOURCE_DIR}/pipeline/order_run.cpp
