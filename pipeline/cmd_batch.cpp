@@ -58,7 +58,6 @@
 #include <thread>
 
 #include "cache/content_hash.hpp"
-#include "progress.hpp"
 #include "cache_keys.hpp"
 #include "commands.hpp"
 #include "core/document.hpp"
@@ -67,6 +66,7 @@
 #include "order_context.hpp"
 #include "order_outputs.hpp"
 #include "order_run.hpp"
+#include "progress.hpp"
 #include "result_json.hpp"
 
 namespace pipegrasp::cli {
@@ -228,13 +228,6 @@ std::string read_bytes(const fs::path& file) {
   text << in.rdbuf();
   if (!in && !in.eof()) throw std::runtime_error("cannot read " + file.string());
   return text.str();
-}
-
-std::string format_seconds(double seconds) {
-  char text[32];
-  if (seconds < 60) std::snprintf(text, sizeof text, "%.1fs", seconds);
-  else std::snprintf(text, sizeof text, "%dm%02ds", static_cast<int>(seconds) / 60, static_cast<int>(seconds) % 60);
-  return text;
 }
 
 // SIGINT and SIGTERM: the first asks the batch to stop, with a note on stderr; no order starts

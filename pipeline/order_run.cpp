@@ -15,13 +15,17 @@ namespace pipegrasp::cli {
 namespace {
 
 // The best grasp by Deb's rules (then grid index) over the whole grid: the answer for an
-// order without a feasible grasp, where no bound can prune.
-frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations) {
+// order without a feasible grasp, where no bound can prune. Every grasp is evaluated in full,
+// so all of them go into `tally`.
+frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations,
+                                 evaluate::BlockingTally& tally) {
   const frame::GraspGrid& grid = problem.grid();
   evaluate::ParallelEvaluator evaluator(problem, threads);
   constexpr std::uint64_t kBatch = 4096;
   std::vector<frame::GridGrasp> grasps;
   std::vector<evaluate::GraspScore> scores;
+  std::vector<std::string> records;
+  std::vector<std::string_view> views;
   frame::GridGrasp best = grid.at(0);
   evaluate::GraspScore best_score;
   best_score.constraint_cost = std::numeric_limits<int>::max();
@@ -29,14 +33,22 @@ frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, 
     const std::uint64_t count = std::min(kBatch, grid.size() - start);
     grasps.resize(count);
     scores.resize(count);
+    records.resize(count);
     for (std::uint64_t i = 0; i < count; ++i) grasps[i] = grid.at(start + i);
-    evaluator.evaluate(grasps, {}, scores);
+    evaluator.evaluate(grasps, {}, scores, [&](std::size_t i, const evaluate::EvaluationDetail& detail) {
+      evaluate::begin_evaluation_record(detail, records[i]);
+    });
+    views.assign(count, std::string_view());
     for (std::uint64_t i = 0; i < count; ++i) {
+      evaluate::finish_evaluation_record(scores[i], records[i]);
+      views[i] = records[i];
       if (evaluate::better(scores[i], best_score)) {
         best_score = scores[i];
         best = grasps[i];
       }
     }
+    tally.add(grasps, views);
+    tally.find_pairs(evaluator, false);  // per batch, so that the pending grasps stay few
   }
   evaluations = grid.size();
   return best;
@@ -99,28 +111,34 @@ std::uint64_t store_deformations(const evaluate::Problem& problem, cache::MemoSt
 }
 
 // A certified search, as stored: the best grasp's grid index, whether a feasible grasp exists,
-// the evaluation count and result.json's `exhaustive` object. Record format 1: the line
-// "pipegrasp.certified/1" and that object as JSON (nlohmann::json writes every double so that
-// it reads back to the same bits). Its key is the order's grasp context (context_key: the
-// robot, cell, pipe, trajectory, settings and evaluator version the search's result depends on)
-// and the search index 2 × optimise::kExhaustiveVersion + survey, so that another search
-// version or a survey is another record.
-constexpr std::string_view kCertifiedRecordHeader = "pipegrasp.certified/1\n";
+// the evaluation count, result.json's `exhaustive` object and, without a feasible grasp, its
+// `blocking`. Record format 2: the line "pipegrasp.certified/2" and that object as JSON
+// (nlohmann::json writes every double so that it reads back to the same bits). Its key is the
+// order's grasp context (context_key: the robot, cell, pipe, trajectory, settings and
+// evaluator version the search's result depends on) and the search index
+// 2 × (optimise::kExhaustiveVersion + format − 1) + survey, so that another search version, a
+// record format (the store keeps the first value of a key) or a survey is another record.
+constexpr int kCertifiedRecordFormat = 2;
+constexpr std::string_view kCertifiedRecordHeader = "pipegrasp.certified/2\n";
 
-std::int64_t certified_search_index(bool survey) { return 2 * optimise::kExhaustiveVersion + (survey ? 1 : 0); }
+std::int64_t certified_search_index(bool survey) {
+  return 2 * (optimise::kExhaustiveVersion + kCertifiedRecordFormat - 1) + (survey ? 1 : 0);
+}
 
 struct CertifiedSearch {
   std::uint64_t best_index = 0;
   bool found = false;
   std::uint64_t evaluations = 0;
   nlohmann::ordered_json exhaustive;
+  nlohmann::ordered_json blocking;  ///< null when a feasible grasp exists
 };
 
 std::string encode_certified(const CertifiedSearch& search) {
   const nlohmann::ordered_json doc{{"best", search.best_index},
                                    {"found", search.found},
                                    {"evaluations", search.evaluations},
-                                   {"exhaustive", search.exhaustive}};
+                                   {"exhaustive", search.exhaustive},
+                                   {"blocking", search.blocking}};
   return std::string(kCertifiedRecordHeader) + doc.dump();
 }
 
@@ -131,8 +149,9 @@ std::optional<CertifiedSearch> decode_certified(std::string_view bytes, const fr
   try {
     const auto doc = nlohmann::ordered_json::parse(bytes.substr(kCertifiedRecordHeader.size()));
     CertifiedSearch search{doc.at("best").get<std::uint64_t>(), doc.at("found").get<bool>(),
-                           doc.at("evaluations").get<std::uint64_t>(), doc.at("exhaustive")};
+                           doc.at("evaluations").get<std::uint64_t>(), doc.at("exhaustive"), doc.at("blocking")};
     if (search.best_index >= grid.size() || !search.exhaustive.is_object()) return std::nullopt;
+    if (search.found != search.blocking.is_null()) return std::nullopt;
     return search;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
@@ -164,8 +183,15 @@ CertifiedSearch certified_search(const evaluate::Problem& problem, const OrderRu
   search.found = result.found;
   search.evaluations = result.full_evaluations;
   search.exhaustive = exhaustive_json(problem, result);
-  const frame::GridGrasp best =
-      result.found ? result.best.grasp : best_infeasible(problem, settings.threads, search.evaluations);
+  frame::GridGrasp best = result.best.grasp;
+  if (!result.found) {
+    evaluate::BlockingTally tally(problem);
+    best = best_infeasible(problem, settings.threads, search.evaluations, tally);
+    evaluate::GraspReport report;
+    evaluate::EvaluationWorkspace workspace(problem);
+    evaluate::evaluate(problem, workspace, best, {}, &report);
+    search.blocking = blocking_json(problem, tally, best, report);
+  }
   search.best_index = problem.grid().index_of(best);
   if (store != nullptr) {
     try {
@@ -322,6 +348,7 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     run.certified = search.found;
     run.evaluations = search.evaluations;
     run.exhaustive = std::move(search.exhaustive);
+    if (!search.blocking.is_null()) run.blocking = std::move(search.blocking);
     outcome.best = problem.grid().at(search.best_index);
   } else {
     run.strategy = optimiser.algorithm == "bees" ? std::optional<std::string>(optimiser.strategy) : std::nullopt;

@@ -31,14 +31,14 @@ std::size_t prefix_bytes(const std::string& text, std::size_t columns) {
   return text.size();
 }
 
-std::string duration(double seconds) {
+}  // namespace
+
+std::string format_seconds(double seconds) {
   char text[32];
   if (seconds < 60) std::snprintf(text, sizeof text, "%.1fs", seconds);
   else std::snprintf(text, sizeof text, "%dm%02ds", static_cast<int>(seconds) / 60, static_cast<int>(seconds) % 60);
   return text;
 }
-
-}  // namespace
 
 int terminal_width(int fd) {
   winsize size{};
@@ -196,9 +196,9 @@ std::string BatchProgress::bar_line() const {
   const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
   std::ostringstream line;
   line << '[' << std::string(filled, '#') << std::string(kBar - filled, '.') << "] " << done_ << '/' << total_
-       << "  elapsed " << duration(elapsed) << "  ETA ";
+       << "  elapsed " << format_seconds(elapsed) << "  ETA ";
   if (done_ == 0) line << '?';
-  else line << duration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
+  else line << format_seconds(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_));
   return line.str();
 }
 

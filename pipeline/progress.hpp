@@ -22,6 +22,9 @@
 
 namespace pipegrasp::cli {
 
+/// "12.3s" below a minute, "4m05s" above.
+std::string format_seconds(double seconds);
+
 /// The width of the terminal on file descriptor `fd`: TIOCGWINSZ, else $COLUMNS, else 80.
 int terminal_width(int fd);
 

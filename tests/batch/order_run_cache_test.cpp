@@ -282,8 +282,8 @@ TEST_F(OrderRunCache, ACertifiedResultIsAnsweredFromTheCacheForTheSameContextOnl
 TEST_F(OrderRunCache, ADamagedCertifiedRecordIsSearchedAgain) {
   const cli::OrderRunOutcome cold = run(order("x", exhaustive), nullptr);
   auto damaged = cache::MemoStore::open(":memory:");
-  damaged.put(cache::RecordKind::certified_result, cold.context_key, 2 * optimise::kExhaustiveVersion,
-              "pipegrasp.certified/1\n{\"best\": 1}");
+  damaged.put(cache::RecordKind::certified_result, cold.context_key, 2 * (optimise::kExhaustiveVersion + 1),
+              "pipegrasp.certified/2\n{\"best\": 1}");
   const cli::OrderRunOutcome again = run(order("x", exhaustive), &damaged);
   EXPECT_FALSE(again.certified_from_cache);
   expect_same_certified_result(cold, again);

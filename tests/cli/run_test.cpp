@@ -139,6 +139,17 @@ TEST_F(Run, AnOrderWithoutFeasibleGraspIsAnAnswer) {
   EXPECT_EQ(result("t1")["blocking"], b);
   EXPECT_EQ(result("cold")["blocking"], b);
   EXPECT_EQ(result("warm")["blocking"], b);
+
+  // The exhaustive search evaluates the whole grid: every grasp counts, also from the cache.
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out x1 --algo exhaustive --cache e.sqlite"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out x2 --algo exhaustive --cache e.sqlite --threads 1"), 0);
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --out x3 --algo exhaustive --cache off --threads 2"), 0);
+  const nlohmann::json x = result("x1");
+  EXPECT_EQ(x["blocking"]["grasps"], x["exhaustive"]["grid_size"]);
+  EXPECT_EQ(x["blocking"]["waypoints"].back()["unreachable_share"], 1.0);
+  EXPECT_EQ(x["blocking"]["nearest_miss"]["grasp"], x["grasp"]["label"]);
+  EXPECT_EQ(result("x2")["blocking"], x["blocking"]);
+  EXPECT_EQ(result("x3")["blocking"], x["blocking"]);
 }
 
 TEST_F(Run, SurveySaysWhatBlocksAFeasibleOrderAndChangesNothingElse) {

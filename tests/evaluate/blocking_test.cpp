@@ -131,11 +131,11 @@ TEST(Blocking, CountsWhatTheReportsSay) {
 }
 
 TEST(Blocking, CountsCutSegmentsAndSkipsWhatIsNotTallied) {
-  // Waypoints both free, a wall between them: only the motion collides, for some grasps.
+  // Waypoints both free, a plate between them in the pipe's way: only the motion collides.
   const Scenario scenario(
-      "  - {name: wall, box: {size_mm: [20, 3000, 3000]}, pose: {position_mm: [1900, -300, 500], rpy_deg: [0, 0, 0]}}\n",
-      "  - {position_mm: [1750, -500, 600], rpy_deg: [0, 0, 0]}\n"
-      "  - {position_mm: [2050, -500, 600], rpy_deg: [0, 0, 0]}\n");
+      "  - {name: plate, box: {size_mm: [20, 400, 300]}, pose: {position_mm: [1850, -500, 600], rpy_deg: [0, 0, 0]}}\n",
+      "  - {position_mm: [1500, -500, 600], rpy_deg: [0, 0, 0]}\n"
+      "  - {position_mm: [2000, -500, 600], rpy_deg: [0, 0, 0]}\n");
   const Problem& problem = scenario.problem();
   const std::uint64_t n = problem.grid().size();
   const std::vector<std::string> records = records_of(problem, false);
@@ -154,7 +154,9 @@ TEST(Blocking, CountsCutSegmentsAndSkipsWhatIsNotTallied) {
   for (std::uint64_t index = 0; index < n; ++index) {
     grasps.push_back(problem.grid().at(index));
     views.push_back(index % 2 == 0 ? std::string_view(records[index]) : std::string_view());
-    if (index % 2 == 0) cut_even += decode_evaluation(records[index], problem.robot().joint_count())->cut_segments.empty() ? 0 : decode_evaluation(records[index], problem.robot().joint_count())->cut_segments[0];
+    if (index % 2 != 0) continue;
+    const auto record = decode_evaluation(records[index], problem.robot().joint_count());
+    if (!record->cut_segments.empty()) cut_even += record->cut_segments[0];
   }
   BlockingTally tally(problem);
   tally.add(grasps, views);
@@ -163,6 +165,7 @@ TEST(Blocking, CountsCutSegmentsAndSkipsWhatIsNotTallied) {
   BlockingTally all(problem);
   std::vector<std::string_view> every(records.begin(), records.end());
   all.add(grasps, every);
+  EXPECT_GT(cut, 0u);
   EXPECT_EQ(all.cut()[0], cut);
   EXPECT_EQ(all.grasps() - all.infeasible(), feasible);
 }
