@@ -1,5 +1,6 @@
 #include "order_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -315,6 +316,12 @@ void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::
       }
     }
     tally_->add(grasps, tally_records_);
+    // A feasible grasp makes the order feasible, whose blocking only a survey wants: the
+    // rest of the run is not tallied.
+    if (!in_full_ && std::any_of(scores.begin(), scores.end(),
+                                 [](const evaluate::GraspScore& s) { return s.feasible() && !s.bounded; })) {
+      tally_ = nullptr;
+    }
   }
   if (on_batch) on_batch(requested_);
 }

@@ -40,6 +40,8 @@ class CachedEvaluator {
   /// From now on adds every request evaluated in full, afresh or from the store, to `tally`
   /// (evaluate/blocking.hpp): those sent without a cutoff, or every one when `in_full`, which
   /// then evaluates every grasp in full, ignoring the cutoffs (the run is the same, only slower).
+  /// Without `in_full` the tally stops after the first batch with a feasible grasp: it is only
+  /// wanted for an infeasible run.
   void collect_blocking(evaluate::BlockingTally& tally, bool in_full);
   evaluate::ParallelEvaluator& evaluator() noexcept { return evaluator_; }
 
