@@ -219,7 +219,6 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     w.tcp_position_m = vec3(wp.tcp_pose.translation());
     w.tcp_from_base_m = (wp.tcp_pose.translation() - problem.robot().world_T_base().translation()).norm();
     if (wp.status == evaluate::WaypointStatus::unreachable) w.reach = reach_phrase(reach_json(problem, wp.reach));
-    w.contact_distance_mm = wp.pair.distance_m * 1000.0;
     if (score.feasible()) {
       w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
       w.objective_values.assign(wp.terms.value.begin(), wp.terms.value.end());

@@ -449,7 +449,7 @@ std::string render_report_html(const ReportData& d) {
           << (w.reach.empty() ? "" : ": " + html_escape(w.reach)) << ")" << where << "</li>\n";
       } else if (w.status == "colliding") {
         h << "<li>waypoint " << i << ": every one of " << w.ik_solutions << " IK solutions collides, e.g. "
-          << html_escape(w.contact) << ", clearance " << fixed(w.contact_distance_mm, 1) << " mm" << where << "</li>\n";
+          << html_escape(w.contact) << where << "</li>\n";
       }
     }
     for (const auto& cut : d.cut_segments) h << "<li>" << html_escape(cut) << "</li>\n";

@@ -43,9 +43,8 @@ struct ReportWaypoint {
   Vec3 pipe_position_m{}, pipe_rpy_deg{}, tcp_position_m{};
   double tcp_from_base_m = 0;
   /// How far out of reach an unreachable waypoint is, as a phrase ("1953.4 mm beyond the
-  /// arm's reach"); the colliding pair's clearance (colliding waypoints).
+  /// arm's reach").
   std::string reach;
-  double contact_distance_mm = 0;
 };
 
 /// What blocks an order: why the grasps the search evaluated in full failed (result.json's

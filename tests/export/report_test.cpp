@@ -223,6 +223,40 @@ TEST(Report, InfeasibleOrderSaysWhichWaypointsFailedAndWhy) {
   EXPECT_EQ(html.find("id=\"plot-deformation\""), std::string::npos);  // no objectives to plot
 }
 
+TEST(Report, SaysWhatBlocksTheOrderAndHowFarOutOfReach) {
+  ReportData d = feasible_data();
+  d.status = "infeasible";
+  d.total.reset();
+  for (auto& w : d.waypoints) w.joints_rad.reset();
+  d.waypoints[1].status = "unreachable";
+  d.waypoints[1].reach = "2246.8 mm beyond the arm's reach";
+  ReportBlocking b;
+  b.grasps = 200;
+  b.infeasible = 200;
+  b.waypoints = {{0, 50}, {200, 0}, {0, 0}};
+  b.pairs = {{"link_4 vs pipe:S4", 30}, {"link_5 vs fixture_table", 10}};
+  b.pairs_total = 5;
+  b.segments_cut = {{"0->1", 4}};
+  b.nearest_miss = "S2:54:-131:180";
+  b.nearest_miss_cost = 2;
+  b.nearest_miss_violations = {"waypoint 1 unreachable: 2246.8 mm beyond the arm's reach"};
+  d.blocking = b;
+  const std::string html = render_report_html(d);
+  EXPECT_NE(html.find("waypoint 1: unreachable (no IK solution within the joint limits: 2246.8 mm beyond the "
+                      "arm&#39;s reach)"),
+            std::string::npos);
+  EXPECT_NE(html.find("Of 200 grasps the search evaluated in full, 200 (100.0%) are infeasible."), std::string::npos);
+  // Only the waypoints that block something, each with its share.
+  EXPECT_NE(html.find("<tr><td>0</td><td>0 (0.0%)</td><td>50 (25.0%)</td></tr>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>1</td><td>200 (100.0%)</td><td>0 (0.0%)</td></tr>"), std::string::npos);
+  EXPECT_EQ(html.find("<tr><td>2</td><td>0 (0.0%)"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>link_4 vs pipe:S4</td><td>30 (15.0%)</td></tr>"), std::string::npos);
+  EXPECT_NE(html.find("3 more pairs block fewer grasps."), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>0-&gt;1</td><td>4 (2.0%)</td></tr>"), std::string::npos);
+  EXPECT_NE(html.find("Nearest miss: S2:54:-131:180, constraint cost 2:"), std::string::npos);
+  EXPECT_EQ(render_report_html(feasible_data()).find("What blocks the order"), std::string::npos);
+}
+
 TEST(Report, TheSceneIsInlinedWithoutExternalResources) {
   const ReportData d = with_scene(feasible_data(), "/*three*/", "/*controls*/");
   const std::string html = render_report_html(d);
