@@ -28,8 +28,8 @@ $defs:
     description: >-
       How far out of reach an unreachable waypoint is: beyond_reach_mm, how far the point the
       arm's shoulder and elbow must place (OPW: the wrist centre; UR: axis 5's origin, then the
-      wrist-1 point) lies outside the annulus they reach, the least over the arm's branches (the
-      TCP, its orientation kept, must move at least that far); when 0, the joint whose limit the
+      wrist-1 point) lies outside the annulus they reach, the least over the arm's branches (for
+      OPW arms the distance the TCP, its orientation kept, must move); when 0, the joint whose limit the
       nearest branch exceeds and by how much (absent when every branch fits: a single-IK
       waypoint whose numeric IK did not converge).
     type: object

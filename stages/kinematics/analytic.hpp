@@ -76,9 +76,11 @@ void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_
 /// they reach in the arm's plane. OPW: the wrist centre (c4 behind the flange) against radii
 /// |c2 − k| and c2 + k about axis 2, k = √(a2² + c3²), for the arm facing it and reaching over
 /// backwards. UR: first axis 5's origin (d6 behind the flange), at least |d4| from axis 1; then
-/// the wrist-1 point against radii ||a2| − |a3|| and |a2| + |a3| about axis 2. With the TCP's
-/// orientation kept, the TCP must move at least this far for the pose to be reachable (the
-/// point moves with it); infinity only if every branch failed for another reason.
+/// the wrist-1 point against radii ||a2| − |a3|| and |a2| + |a3| about axis 2. For OPW with
+/// b = 0 this is exactly the wrist centre's distance from the set the arm reaches (the annulus
+/// revolved about axis 1), so the flange, its orientation kept, must move that far; for UR a
+/// per-branch measure at the branch's axis-1 angle. Infinity only if every branch failed for
+/// another reason.
 double analytic_reach_excess(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange) noexcept;
 
 /// Wraps an angle into (−π, π]. Meant for angles within a few turns of 0 (loop-based).
