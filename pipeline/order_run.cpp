@@ -1,5 +1,6 @@
 #include "order_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -16,13 +17,17 @@ namespace pipegrasp::cli {
 namespace {
 
 // The best grasp by Deb's rules (then grid index) over the whole grid: the answer for an
-// order without a feasible grasp, where no bound can prune.
-frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations) {
+// order without a feasible grasp, where no bound can prune. Every grasp is evaluated in full,
+// so all of them go into `tally`.
+frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, std::uint64_t& evaluations,
+                                 evaluate::BlockingTally& tally) {
   const frame::GraspGrid& grid = problem.grid();
   evaluate::ParallelEvaluator evaluator(problem, threads);
   constexpr std::uint64_t kBatch = 4096;
   std::vector<frame::GridGrasp> grasps;
   std::vector<evaluate::GraspScore> scores;
+  std::vector<std::string> records;
+  std::vector<std::string_view> views;
   frame::GridGrasp best = grid.at(0);
   evaluate::GraspScore best_score;
   best_score.constraint_cost = std::numeric_limits<int>::max();
@@ -30,14 +35,22 @@ frame::GridGrasp best_infeasible(const evaluate::Problem& problem, int threads, 
     const std::uint64_t count = std::min(kBatch, grid.size() - start);
     grasps.resize(count);
     scores.resize(count);
+    records.resize(count);
     for (std::uint64_t i = 0; i < count; ++i) grasps[i] = grid.at(start + i);
-    evaluator.evaluate(grasps, {}, scores);
+    evaluator.evaluate(grasps, {}, scores, [&](std::size_t i, const evaluate::EvaluationDetail& detail) {
+      evaluate::begin_evaluation_record(detail, records[i]);
+    });
+    views.assign(count, std::string_view());
     for (std::uint64_t i = 0; i < count; ++i) {
+      evaluate::finish_evaluation_record(scores[i], records[i]);
+      views[i] = records[i];
       if (evaluate::better(scores[i], best_score)) {
         best_score = scores[i];
         best = grasps[i];
       }
     }
+    tally.add(grasps, views);
+    tally.find_pairs(evaluator, false);  // per batch, so that the pending grasps stay few
   }
   evaluations = grid.size();
   return best;
@@ -100,28 +113,34 @@ std::uint64_t store_deformations(const evaluate::Problem& problem, cache::MemoSt
 }
 
 // A certified search, as stored: the best grasp's grid index, whether a feasible grasp exists,
-// the evaluation count and result.json's `exhaustive` object. Record format 1: the line
-// "pipegrasp.certified/1" and that object as JSON (nlohmann::json writes every double so that
-// it reads back to the same bits). Its key is the order's grasp context (context_key: the
-// robot, cell, pipe, trajectory, settings and evaluator version the search's result depends on)
-// and the search index 2 × optimise::kExhaustiveVersion + survey, so that another search
-// version or a survey is another record.
-constexpr std::string_view kCertifiedRecordHeader = "pipegrasp.certified/1\n";
+// the evaluation count, result.json's `exhaustive` object and, without a feasible grasp, its
+// `blocking`. Record format 2: the line "pipegrasp.certified/2" and that object as JSON
+// (nlohmann::json writes every double so that it reads back to the same bits). Its key is the
+// order's grasp context (context_key: the robot, cell, pipe, trajectory, settings and
+// evaluator version the search's result depends on) and the search index
+// 2 × (optimise::kExhaustiveVersion + format − 1) + survey, so that another search version, a
+// record format (the store keeps the first value of a key) or a survey is another record.
+constexpr int kCertifiedRecordFormat = 2;
+constexpr std::string_view kCertifiedRecordHeader = "pipegrasp.certified/2\n";
 
-std::int64_t certified_search_index(bool survey) { return 2 * optimise::kExhaustiveVersion + (survey ? 1 : 0); }
+std::int64_t certified_search_index(bool survey) {
+  return 2 * (optimise::kExhaustiveVersion + kCertifiedRecordFormat - 1) + (survey ? 1 : 0);
+}
 
 struct CertifiedSearch {
   std::uint64_t best_index = 0;
   bool found = false;
   std::uint64_t evaluations = 0;
   nlohmann::ordered_json exhaustive;
+  nlohmann::ordered_json blocking;  ///< null when a feasible grasp exists
 };
 
 std::string encode_certified(const CertifiedSearch& search) {
   const nlohmann::ordered_json doc{{"best", search.best_index},
                                    {"found", search.found},
                                    {"evaluations", search.evaluations},
-                                   {"exhaustive", search.exhaustive}};
+                                   {"exhaustive", search.exhaustive},
+                                   {"blocking", search.blocking}};
   return std::string(kCertifiedRecordHeader) + doc.dump();
 }
 
@@ -132,8 +151,9 @@ std::optional<CertifiedSearch> decode_certified(std::string_view bytes, const fr
   try {
     const auto doc = nlohmann::ordered_json::parse(bytes.substr(kCertifiedRecordHeader.size()));
     CertifiedSearch search{doc.at("best").get<std::uint64_t>(), doc.at("found").get<bool>(),
-                           doc.at("evaluations").get<std::uint64_t>(), doc.at("exhaustive")};
+                           doc.at("evaluations").get<std::uint64_t>(), doc.at("exhaustive"), doc.at("blocking")};
     if (search.best_index >= grid.size() || !search.exhaustive.is_object()) return std::nullopt;
+    if (search.found != search.blocking.is_null()) return std::nullopt;
     return search;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
@@ -165,8 +185,15 @@ CertifiedSearch certified_search(const evaluate::Problem& problem, const OrderRu
   search.found = result.found;
   search.evaluations = result.full_evaluations;
   search.exhaustive = exhaustive_json(problem, result);
-  const frame::GridGrasp best =
-      result.found ? result.best.grasp : best_infeasible(problem, settings.threads, search.evaluations);
+  frame::GridGrasp best = result.best.grasp;
+  if (!result.found) {
+    evaluate::BlockingTally tally(problem);
+    best = best_infeasible(problem, settings.threads, search.evaluations, tally);
+    evaluate::GraspReport report;
+    evaluate::EvaluationWorkspace workspace(problem);
+    evaluate::evaluate(problem, workspace, best, {}, &report);
+    search.blocking = blocking_json(problem, tally, best, report);
+  }
   search.best_index = problem.grid().index_of(best);
   if (store != nullptr) {
     try {
@@ -240,66 +267,94 @@ CachedEvaluator::CachedEvaluator(const evaluate::Problem& problem, int threads,
       store_(store != nullptr && store->enabled() ? store : nullptr),
       context_(std::move(context)) {}
 
-void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+void CachedEvaluator::collect_blocking(evaluate::BlockingTally& tally, bool in_full) {
+  tally_ = &tally;
+  in_full_ = in_full;
+}
+
+void CachedEvaluator::operator()(std::span<const frame::GridGrasp> grasps, std::span<const double> requested_cutoffs,
                                  std::span<evaluate::GraspScore> scores) {
   requested_ += grasps.size();
-  if (store_ == nullptr) {
-    evaluator_.evaluate(grasps, cutoffs, scores);
-    count_bounded(scores);
-    if (on_batch) on_batch(requested_);
-    return;
-  }
+  // Evaluated in full, every grasp is tallied; the run is the same (optimiser.hpp, Cutoffs).
+  const std::span<const double> cutoffs = in_full_ ? std::span<const double>() : requested_cutoffs;
+  auto cutoff_of = [&](std::size_t i) { return cutoffs.empty() ? evaluate::GraspScore::kInfinityCost : cutoffs[i]; };
   const frame::GraspGrid& grid = problem_.grid();
   indices_.resize(grasps.size());
   for (std::size_t i = 0; i < grasps.size(); ++i) indices_[i] = static_cast<std::int64_t>(grid.index_of(grasps[i]));
+  std::vector<std::optional<std::string>> found;
+  if (store_ != nullptr) {
+    try {
+      found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
+    } catch (const cache::CacheError& e) {
+      std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
+      store_ = nullptr;
+    }
+  }
   misses_.clear();
   miss_cutoffs_.clear();
   miss_at_.clear();
-  try {
-    const auto found = store_->get_many(cache::RecordKind::grasp_evaluation, context_, indices_);
-    for (std::size_t i = 0; i < grasps.size(); ++i) {
-      std::optional<evaluate::GraspScore> score;
-      if (found[i]) {
-        score = evaluate::decode_evaluation_score(*found[i], problem_.waypoint_count(), problem_.robot().joint_count());
-      }
-      if (score) {
-        scores[i] = *score;
-        ++hits_;
-      } else {
-        misses_.push_back(grasps[i]);
-        miss_cutoffs_.push_back(cutoffs[i]);
-        miss_at_.push_back(i);
-      }
+  // The records tallied: only what an evaluation without a cache gives in full whatever the
+  // cache holds (a grasp sent with a cutoff may be bounded evaluated afresh, complete stored).
+  tally_records_.assign(grasps.size(), std::string_view());
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    std::optional<evaluate::GraspScore> score;
+    if (!found.empty() && found[i]) {
+      score = evaluate::decode_evaluation_score(*found[i], problem_.waypoint_count(), problem_.robot().joint_count());
     }
-  } catch (const cache::CacheError& e) {
-    std::cerr << "pipegrasp: warning: cache read failed, going on without the cache: " << e.what() << '\n';
-    store_ = nullptr;
-    evaluator_.evaluate(grasps, cutoffs, scores);
-    count_bounded(scores);
-    if (on_batch) on_batch(requested_);
-    return;
+    if (score) {
+      scores[i] = *score;
+      ++hits_;
+      if (!(cutoff_of(i) < evaluate::GraspScore::kInfinityCost)) tally_records_[i] = *found[i];
+    } else {
+      misses_.push_back(grasps[i]);
+      miss_cutoffs_.push_back(cutoff_of(i));
+      miss_at_.push_back(i);
+    }
   }
   if (!misses_.empty()) {
     miss_scores_.resize(misses_.size());
     if (miss_records_.size() < misses_.size()) miss_records_.resize(misses_.size());
     // The detail is a view into the evaluating thread's workspace, valid only during the call:
     // its part of the record is encoded there, the score's part afterwards.
+    const bool records_wanted = store_ != nullptr || tally_ != nullptr;
     evaluator_.evaluate(misses_, miss_cutoffs_, miss_scores_,
-                        [this](std::size_t j, const evaluate::EvaluationDetail& detail) {
-                          if (!miss_scores_[j].bounded) evaluate::begin_evaluation_record(detail, miss_records_[j]);
+                        [this, records_wanted](std::size_t j, const evaluate::EvaluationDetail& detail) {
+                          if (records_wanted && !miss_scores_[j].bounded) {
+                            evaluate::begin_evaluation_record(detail, miss_records_[j]);
+                          }
                         });
     for (std::size_t j = 0; j < misses_.size(); ++j) scores[miss_at_[j]] = miss_scores_[j];
     count_bounded(miss_scores_);
-    try {
+    if (records_wanted) {
       for (std::size_t j = 0; j < misses_.size(); ++j) {
-        if (miss_scores_[j].bounded) continue;
-        evaluate::finish_evaluation_record(miss_scores_[j], miss_records_[j]);
-        store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
+        if (!miss_scores_[j].bounded) evaluate::finish_evaluation_record(miss_scores_[j], miss_records_[j]);
       }
-      store_->flush();
-    } catch (const cache::CacheError& e) {
-      std::cerr << "pipegrasp: warning: cache write failed, going on without the cache: " << e.what() << '\n';
-      store_ = nullptr;
+    }
+    if (store_ != nullptr) {
+      try {
+        for (std::size_t j = 0; j < misses_.size(); ++j) {
+          if (miss_scores_[j].bounded) continue;
+          store_->put(cache::RecordKind::grasp_evaluation, context_, indices_[miss_at_[j]], miss_records_[j]);
+        }
+        store_->flush();
+      } catch (const cache::CacheError& e) {
+        std::cerr << "pipegrasp: warning: cache write failed, going on without the cache: " << e.what() << '\n';
+        store_ = nullptr;
+      }
+    }
+  }
+  if (tally_ != nullptr) {
+    for (std::size_t j = 0; j < misses_.size(); ++j) {
+      if (!miss_scores_[j].bounded && !(miss_cutoffs_[j] < evaluate::GraspScore::kInfinityCost)) {
+        tally_records_[miss_at_[j]] = miss_records_[j];
+      }
+    }
+    tally_->add(grasps, tally_records_);
+    // A feasible grasp makes the order feasible, whose blocking only a survey wants: the
+    // rest of the run is not tallied.
+    if (!in_full_ && std::any_of(scores.begin(), scores.end(),
+                                 [](const evaluate::GraspScore& s) { return s.feasible() && !s.bounded; })) {
+      tally_ = nullptr;
     }
   }
   if (on_batch) on_batch(requested_);
@@ -337,16 +392,32 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     run.certified = search.found;
     run.evaluations = search.evaluations;
     run.exhaustive = std::move(search.exhaustive);
+    if (!search.blocking.is_null()) run.blocking = std::move(search.blocking);
     outcome.best = problem.grid().at(search.best_index);
   } else {
     run.strategy = optimiser.algorithm == "bees" ? std::optional<std::string>(optimiser.strategy) : std::nullopt;
     run.seed = optimiser.seed;
     CachedEvaluator evaluator(problem, settings.threads, evaluation, settings.store, outcome.context_key);
     evaluator.on_batch = settings.progress;
+    evaluate::BlockingTally tally(problem);
+    evaluator.collect_blocking(tally, settings.survey);
     const optimise::OptimiserResult result = optimise::optimise(
         problem.pipe(), problem.grid(), optimiser,
         [&](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
             std::span<evaluate::GraspScore> scores) { evaluator(grasps, cutoffs, scores); });
+    // An infeasible search sends every grasp without a cutoff (the cutoffs beat feasible
+    // incumbents), so the tally holds every grasp it evaluated.
+    if (!result.score.feasible() || settings.survey) {
+      tally.find_pairs(evaluator.evaluator(), settings.single_ik);
+      evaluate::GraspReport nearest_report;
+      frame::GridGrasp nearest = result.best;
+      if (tally.nearest_miss()) {
+        nearest = problem.grid().at(tally.nearest_miss()->grid_index);
+        evaluate::EvaluationWorkspace workspace(problem);
+        evaluate::evaluate(problem, workspace, nearest, evaluation, &nearest_report);
+      }
+      run.blocking = blocking_json(problem, tally, nearest, nearest_report);
+    }
     outcome.best = result.best;
     run.evaluations = result.evaluations;
     run.cache_hits = evaluator.hits();
