@@ -222,9 +222,11 @@ exporter::ReportData report_data(const OrderContext& context, const frame::GridG
     w.tcp_from_base_m = (wp.tcp_pose.translation() - problem.robot().world_T_base().translation()).norm();
     if (wp.status == evaluate::WaypointStatus::unreachable) w.reach = reach_phrase(reach_json(problem, wp.reach));
     if (score.feasible()) {
-      w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.end());
+      w.joints_rad = std::vector<double>(wp.joints.begin(), wp.joints.begin() + kinematics::kArmJoints);
       w.objective_values.assign(wp.terms.value.begin(), wp.terms.value.end());
+      if (problem.robot().rail()) w.carriage_mm = wp.joints[kinematics::kArmJoints] * 1000.0;
     }
+    if (!problem.robot().rail() && context.cell->rail()) w.carriage_mm = context.order.carriage.locked_m * 1000.0;
     d.waypoints.push_back(std::move(w));
   }
   d.cut_segments = report.cut_segments;

@@ -267,7 +267,10 @@ CollisionModel::CollisionModel(const kinematics::Robot& robot, const Cell& cell,
     const auto& [a, b] = cell.allowed_pairs()[p];
     for (std::size_t k = 0; k < 2; ++k) {
       const std::string& name = k == 0 ? a : b;
-      if (cell.obstacle_index(name) < 0 && !names_body(name) && name != "pipe") {
+      const bool carriage_part =
+          cell.rail() && std::any_of(cell.rail()->carriage.begin(), cell.rail()->carriage.end(),
+                                     [&](const Obstacle& part) { return part.name == name; });
+      if (cell.obstacle_index(name) < 0 && !names_body(name) && !carriage_part && name != "pipe") {
         const frame::Origin& origin = cell.allowed_pair_origins()[p][k];
         throw InputError(origin.where, origin.path,
                          "'" + name + "' is neither an obstacle, a link of robot '" +

@@ -541,6 +541,8 @@ std::string render_report_html(const ReportData& d) {
   for (const auto& w : d.waypoints) joint_columns = std::max(joint_columns, w.joints_rad ? w.joints_rad->size() : 0);
   if (joint_columns == 0) joint_columns = 6;
   for (std::size_t j = 1; j <= joint_columns; ++j) h << "<th>q" << j << " (rad / &#176;)</th>";
+  const bool on_rail = std::any_of(d.waypoints.begin(), d.waypoints.end(), [](const auto& w) { return w.carriage_mm.has_value(); });
+  if (on_rail) h << "<th>carriage (mm)</th>";
   h << "</tr>\n";
   for (std::size_t i = 0; i < d.waypoints.size(); ++i) {
     const auto& w = d.waypoints[i];
@@ -556,6 +558,7 @@ std::string render_report_html(const ReportData& d) {
     } else {
       for (std::size_t k = 0; k < tabled + joint_columns; ++k) h << "<td>-</td>";
     }
+    if (on_rail) h << "<td>" << (w.carriage_mm ? number(*w.carriage_mm, "%.1f") : std::string("-")) << "</td>";
     h << "</tr>\n";
   }
   h << "</table>\n";

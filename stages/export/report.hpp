@@ -35,8 +35,10 @@ struct ReportWaypoint {
   std::string contact;  ///< the colliding pair, when colliding
   int ik_solutions = 0;
   int free_solutions = 0;
-  /// Set for feasible grasps: the chosen configuration.
+  /// Set for feasible grasps: the chosen configuration of the arm.
   std::optional<std::vector<double>> joints_rad;
+  /// On a rail: where the carriage stands (mm; a free carriage's only for feasible grasps).
+  std::optional<double> carriage_mm;
   /// For feasible grasps, each objective's value here, parallel to ReportData::objectives.
   std::vector<double> objective_values;
   /// Where the waypoint is: the pipe frame's origin and roll, pitch, yaw (deg) in the world,

@@ -75,6 +75,7 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
   ASSERT_EQ(status_, 2) << read_file(out_.string() + ".stderr");
 
   std::set<std::string> robots_with_feasible_order, vendor_formats_read, carriage_travels;
+  bool transfer_read = false;
   int orders_read = 0;
   for (const auto& entry : fs::directory_iterator(out_)) {
     const fs::path result_file = entry.path() / "result.json";
@@ -151,8 +152,18 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
         EXPECT_EQ(program.gripper_output, robot.controller().gripper_output);
       }
     }
+    if (result["order"] == "pipe1-transfer") {
+      // The Bees Algorithm (Str3, the order's seed) reaches the transfer's certified optimum.
+      const YAML::Node known = YAML::LoadFile(std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/benchmark/known_transfer_optima.yaml");
+      EXPECT_EQ(result["grasp"]["label"].get<std::string>(), known["optima"][0]["grasp"].as<std::string>());
+      EXPECT_NEAR(result["cost"]["total"].get<double>(), known["optima"][0]["total"].as<double>(), 1e-9);
+      transfer_read = true;
+      const std::string report = read_file(entry.path() / "report.html");
+      EXPECT_NE(report.find("<th>carriage (mm)</th>"), std::string::npos) << "the report shows the carriage per waypoint";
+    }
     ++orders_read;
   }
+  EXPECT_TRUE(transfer_read) << "the rail transfer order is feasible";
   EXPECT_GE(orders_read, 3);
   EXPECT_EQ(vendor_formats_read, (std::set<std::string>{"krl", "rapid", "urscript"}));
   // The transfer order's programs carry the rail's axis, and it moves.
