@@ -11,6 +11,8 @@
 // elbow ±360°, up to 256 IK solutions per waypoint) against the ABB IRB 2400 on jobs/pipe1.yaml
 // (axis 6 ±400°, up to 24), on the same grid (pipe1, pipe1_ur10e), and on every 11th grasp of it
 // (the *_sample cases, which the dense search over every variant managed in minutes).
+//
+// A free carriage: the *_free_carriage_sample cases, against pipe1_abb_sample.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -33,9 +35,11 @@ struct Setup {
   std::unique_ptr<evaluate::EvaluationWorkspace> workspace;
   std::vector<frame::GridGrasp> feasible, infeasible;
 
-  /// `order_file` relative to the source tree; every `sample`th grasp of the coarse grid.
-  Setup(const std::string& order_file, std::uint64_t sample)
+  /// `order_file` relative to the source tree; every `sample`th grasp of the coarse grid; with
+  /// `free_carriage` the rail's carriage free (its default step) instead of the order's setting.
+  Setup(const std::string& order_file, std::uint64_t sample, bool free_carriage = false)
       : order(parse::load_order(std::filesystem::path(PIPEGRASP_SOURCE_DIR) / order_file, PIPEGRASP_SOURCE_DIR)) {
+    if (free_carriage) order.carriage = parse::CarriageSettings{.free = true};
     cell = std::make_unique<collision::Cell>(collision::Cell::load(order.cell_file, order.allowed_root));
     kinematics::RobotLoadOptions options;
     options.allowed_root = order.allowed_root;
@@ -67,6 +71,8 @@ Setup& setup(const std::string& name) {
   if (!entry) {
     if (name == "pipe1-sample") {
       entry = std::make_unique<Setup>("jobs/pipe1.yaml", 11);
+    } else if (name == "pipe1-free-sample") {
+      entry = std::make_unique<Setup>("jobs/pipe1.yaml", 11, true);
     } else if (name == "pipe1-ur10e-sample") {
       entry = std::make_unique<Setup>("bench/orders/pipe1-ur10e.yaml", 11);
     } else if (name == "pipe1-ur10e") {
@@ -141,6 +147,11 @@ BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe1_abb_sample, std::string("pipe1-samp
 BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe1_ur10e_sample, std::string("pipe1-ur10e-sample"))
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_LowerBound, pipe1_abb_sample, std::string("pipe1-sample"))->Unit(benchmark::kMicrosecond);
+// The rail: the same sample of Pipe1 with the carriage free (every 200 mm of the FIAB's travel).
+BENCHMARK_CAPTURE(BM_EvaluateFeasible, pipe1_abb_free_carriage_sample, std::string("pipe1-free-sample"))
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LowerBound, pipe1_abb_free_carriage_sample, std::string("pipe1-free-sample"))
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_LowerBound, pipe1_ur10e_sample, std::string("pipe1-ur10e-sample"))->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
