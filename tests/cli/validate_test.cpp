@@ -322,3 +322,28 @@ TEST_F(Validate, BaseInsideAnObstacleIsRefusedAtTheMount) {
              "jobs/cells/high.yaml:11:3: robot_mount: the base of robot abb_irb2400_10 collides with the cell in every "
              "configuration: base_link vs rail (intersecting)");
 }
+
+namespace {
+
+// The rail: a carriage the cell cannot have, a locked position off the rail, a free carriage a
+// UR controller cannot drive; each refused at the order's field.
+TEST_F(Validate, CarriageSettingsTheCellOrControllerCannotHaveAreRefusedAtTheField) {
+  const std::string outside = edited("export: [rapid, csv, report]", "carriage: {locked_mm: 5000}\nexport: [rapid, csv, report]");
+  const std::string message = refused(outside);
+  EXPECT_HAS(message, "jobs/order.yaml:45:11: carriage: the carriage is locked at 5000 mm, outside the travel [-1000, 3400] mm");
+  EXPECT_TRUE(std::regex_match(message, kMessageForm)) << message;
+
+  std::string on_bench = edited("cell: cells/fiab.yaml", "cell: cells/bench.yaml");
+  on_bench.replace(on_bench.find("export: [rapid"), 0, "carriage: {free: {}}\n");
+  EXPECT_HAS(refused(on_bench), "carriage: cell bench has no rail, so its robot's mount cannot travel");
+
+  std::string ur = edited("robot: robots/abb_irb2400_10.yaml", "robot: robots/ur10e.yaml");
+  ur.replace(ur.find("export: [rapid, csv, report]"), 28, "carriage: {free: {}}\nexport: [urscript, csv]");
+  EXPECT_HAS(refused(ur), "export[0]: urscript cannot carry a free carriage: a UR controller drives no rail");
+
+  // Both at once is neither form.
+  EXPECT_HAS(refused(edited("export: [rapid, csv, report]", "carriage: {locked_mm: 0, free: {}}\nexport: [rapid, csv, report]")),
+             "carriage");
+}
+
+}  // namespace

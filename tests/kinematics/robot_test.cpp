@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <random>
 #include <vector>
 
 #include "core/pose.hpp"
+#include "kinematics/ik.hpp"
 #include "test_support.hpp"
 
 namespace pipegrasp::kinematics {
@@ -142,6 +145,68 @@ TEST_P(RobotTest, JacobianMatchesCentralDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(kinematics, RobotTest,
                          ::testing::Values("abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e"));
+
+}  // namespace
+}  // namespace pipegrasp::kinematics
+
+namespace pipegrasp::kinematics {
+namespace {
+
+// On a rail, joint 6 translates the mount: FK, the Jacobian and the link poses equal those of
+// the robot placed at the moved mount, and every IK solution at a carriage position carries it
+// and reaches the pose (the FK round trip), on every shipped robot.
+TEST(kinematics, OnRailTheCarriageMovesTheMountAndIkCarriesIt) {
+  for (const std::string name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e"}) {
+    SCOPED_TRACE(name);
+    const Robot& arm = shipped(name);
+    LinearAxis axis;
+    axis.direction = Eigen::Vector3d(0.6, 0.8, 0.0);
+    axis.limit = {-2.0, 3.0, 1.0};
+    const Robot rail = arm.on_rail(axis);
+    ASSERT_EQ(rail.joint_count(), 7u);
+    EXPECT_EQ(rail.joints().back().name, "rail");
+    std::mt19937_64 random(7);
+    auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(random); };
+    auto solutions = std::make_unique<IkSolutions>();
+    for (int k = 0; k < 50; ++k) {
+      Joints q(7);
+      for (std::size_t j = 0; j < 6; ++j) q[j] = uniform(arm.joints()[j].limit.lower, arm.joints()[j].limit.upper);
+      q[6] = uniform(-2.0, 3.0);
+      Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+      moved.translation() = axis.direction * q[6];
+      const Robot placed = arm.placed_at(moved * arm.world_T_mount());
+      const Joints arm_q = Joints::of_arm(q.arm());
+      const Eigen::Isometry3d tcp = rail.tcp_pose(q);
+      EXPECT_LE((tcp.matrix() - placed.tcp_pose(arm_q).matrix()).norm(), 1e-12);
+      Jacobian a, b;
+      rail.jacobian(q, a);
+      placed.jacobian(arm_q, b);
+      EXPECT_LE((a - b).norm(), 1e-12);
+      std::vector<Eigen::Isometry3d> links_rail(arm.links().size()), links_placed(arm.links().size());
+      rail.link_poses(q, links_rail);
+      placed.link_poses(arm_q, links_placed);
+      for (std::size_t l = 0; l < links_rail.size(); ++l)
+        EXPECT_LE((links_rail[l].matrix() - links_placed[l].matrix()).norm(), 1e-12) << "link " << l;
+      EXPECT_LE((tcp.translation() - rail.joint0_origin(q[6])).norm(), rail.reach_bound_m());
+
+      solve_ik(rail, tcp, *solutions, q[6]);
+      ASSERT_GT(solutions->count, 0);
+      bool found = false;
+      for (int s = 0; s < solutions->count; ++s) {
+        const Joints& x = solutions->q[static_cast<std::size_t>(s)];
+        ASSERT_EQ(x.size(), 7u);
+        EXPECT_EQ(x[6], q[6]);
+        const Eigen::Isometry3d reached = rail.tcp_pose(x);
+        EXPECT_LE((reached.translation() - tcp.translation()).norm(), 1e-9);
+        EXPECT_LE(Eigen::AngleAxisd(reached.linear().transpose() * tcp.linear()).angle(), 1e-9);
+        double d = 0;
+        for (std::size_t j = 0; j < 6; ++j) d = std::max(d, std::abs(x[j] - q[j]));
+        found = found || d < 1e-7;
+      }
+      EXPECT_TRUE(found) << "the sampled configuration is among the solutions";
+    }
+  }
+}
 
 }  // namespace
 }  // namespace pipegrasp::kinematics
