@@ -101,19 +101,34 @@ exporter::ReportScene report_scene(const OrderContext& context, const evaluate::
   }
   for (const Frame& f : frames) scene.frames.push_back(f.label);
 
-  for (const collision::Obstacle& o : problem.collision_model().cell().obstacles()) {
+  // A primitive obstacle as a solid (meshes are not drawn: the view has primitives only).
+  auto obstacle_solid = [](const collision::Obstacle& o, const char* group) -> std::optional<exporter::ReportSolid> {
     exporter::ReportSolid s;
     s.name = o.name;
-    s.group = "cell";
+    s.group = group;
     switch (o.shape) {
       case collision::Obstacle::Shape::box: s.shape = exporter::ReportSolid::Shape::box; s.size = vec3(o.box_size); break;
       case collision::Obstacle::Shape::cylinder: s.shape = exporter::ReportSolid::Shape::cylinder; s.size = {o.radius, o.length, 0}; break;
       case collision::Obstacle::Shape::sphere: s.shape = exporter::ReportSolid::Shape::sphere; s.size = {o.radius, 0, 0}; break;
-      case collision::Obstacle::Shape::mesh: continue;  // not drawn: the view has primitives only
+      case collision::Obstacle::Shape::mesh: return std::nullopt;
     }
-    s.poses.push_back(pose12(o.world_pose));
-    scene.solids.push_back(std::move(s));
+    return s;
+  };
+  for (const collision::Obstacle& o : problem.collision_model().cell().obstacles()) {
+    auto s = obstacle_solid(o, "cell");
+    if (!s) continue;
+    s->poses.push_back(pose12(o.world_pose));
+    scene.solids.push_back(std::move(*s));
   }
+  // A free carriage travels with the robot (a locked one is among the cell's obstacles).
+  const auto& rail = problem.collision_model().cell().rail();
+  const std::size_t first_carriage = scene.solids.size();
+  if (robot.rail() && rail) {
+    for (const collision::Obstacle& part : rail->carriage) {
+      if (auto s = obstacle_solid(part, "robot")) scene.solids.push_back(std::move(*s));
+    }
+  }
+  const std::size_t carriage_count = scene.solids.size() - first_carriage;
   std::vector<Eigen::Isometry3d> links(robot.links().size());
   const std::size_t first_robot = scene.solids.size();
   for (const auto& link : robot.links()) {
@@ -130,6 +145,10 @@ exporter::ReportScene report_scene(const OrderContext& context, const evaluate::
     scene.solids.push_back(solid("pipe " + section.id, "pipe", tube));
   }
   for (const Frame& f : frames) {
+    for (std::size_t c = 0; c < carriage_count; ++c) {
+      scene.solids[first_carriage + c].poses.push_back(
+          pose12(rail->offset(f.q[kinematics::kArmJoints]) * rail->carriage[c].world_pose));
+    }
     robot.link_poses(f.q, links);
     std::size_t k = first_robot;
     for (std::size_t l = 0; l < links.size(); ++l) {

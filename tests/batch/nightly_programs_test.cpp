@@ -160,6 +160,8 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
       transfer_read = true;
       const std::string report = read_file(entry.path() / "report.html");
       EXPECT_NE(report.find("<th>carriage (mm)</th>"), std::string::npos) << "the report shows the carriage per waypoint";
+      EXPECT_NE(report.find("\"name\":\"carriage\",\"group\":\"robot\""), std::string::npos)
+          << "the 3D view moves the carriage with the robot";
     }
     ++orders_read;
   }
