@@ -141,12 +141,6 @@ LegResult plan_home_move(const collision::CollisionModel& model, collision::Coll
 
 }  // namespace
 
-kinematics::Joints home_beside(const kinematics::Joints& home, const kinematics::Joints& job) {
-  kinematics::Joints q = home;
-  for (std::size_t j = kinematics::kArmJoints; j < q.size(); ++j) q[j] = job[j];
-  return q;
-}
-
 const std::string& ApproachRetreat::job_failure() const noexcept {
   static const std::string none;
   for (const LegResult* leg : {&approach, &retreat}) {
@@ -175,9 +169,9 @@ ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, co
     const kinematics::Joints& retreat_end = result.retreat.q.back();
     if (home.size() > kinematics::kArmJoints) {
       // On a rail the robot travels folded at home: the carriage moves with the arm at its
-      // home pose, and the arm moves with the carriage standing (home_beside, motion.hpp).
-      const kinematics::Joints home_at_grasp = home_beside(home, pre_grasp);
-      const kinematics::Joints home_at_release = home_beside(home, retreat_end);
+      // home pose, and the arm moves with the carriage standing (motion.hpp).
+      const kinematics::Joints home_at_grasp = kinematics::with_external_axes_of(home, pre_grasp);
+      const kinematics::Joints home_at_release = kinematics::with_external_axes_of(home, retreat_end);
       result.from_home = plan_home_move(model, collision, {home, home_at_grasp, pre_grasp}, 0, 2,
                                         "the move from home to the pre-grasp", collision::Phase::at_fixture);
       result.to_home = plan_home_move(model, collision, {retreat_end, home_at_release, home}, 1, 3,

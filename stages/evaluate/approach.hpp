@@ -76,7 +76,7 @@ struct ApproachRetreat {
   LegResult approach;
   LegResult retreat;
   /// The joint moves home → pre-grasp and retreat end → home (q: the two ends; on a rail three,
-  /// the carriage travelling with the arm at home between home and home_beside the job), when
+  /// the carriage travelling with the arm at home between home and home beside the job, kinematics::with_external_axes_of), when
   /// the request names a home and the approach and retreat are complete. They belong to the job, not to
   /// the search: ok() leaves them out, job_ok() does not.
   std::optional<LegResult> from_home, to_home;
@@ -109,10 +109,6 @@ struct ApproachRequest {
 /// `collision` (a workspace of `model` that carries no pipe, or the pipe for the retreat when
 /// settings.pipe_attached_on_retreat asks; it is left so) and `ik` as scratch. With a distance
 /// of 0 both legs are the single configuration given and pass.
-/// The home pose with the external axes (a rail's carriage) where configuration `job` has them:
-/// where a robot on a rail folds to travel.
-kinematics::Joints home_beside(const kinematics::Joints& home, const kinematics::Joints& job);
-
 ApproachRetreat plan_approach_retreat(const collision::CollisionModel& model, collision::CollisionWorkspace& collision,
                                       kinematics::IkSolutions& ik, const ApproachRequest& request,
                                       const ApproachCheckSettings& settings = {});

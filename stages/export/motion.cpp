@@ -110,21 +110,16 @@ Motion build_motion(const kinematics::Robot& robot, const MotionPlan& plan,
   if (plan.home && plan.home->size() != plan.pre_grasp.size())
     throw ExportError("motion plan: the home pose has another number of joints than the job");
   // On a rail the carriage travels with the arm folded at home (evaluate/approach.hpp).
-  const auto home_beside = [&](const Joints& job) {
-    Joints q = *plan.home;
-    for (std::size_t j = kinematics::kArmJoints; j < q.size(); ++j) q[j] = job[j];
-    return q;
-  };
   const bool travels = plan.home && plan.home->size() > kinematics::kArmJoints;
   if (plan.home) add(MoveKind::home, *plan.home);
-  if (travels) add(MoveKind::home, home_beside(plan.pre_grasp));
+  if (travels) add(MoveKind::home, kinematics::with_external_axes_of(*plan.home, plan.pre_grasp));
   add(MoveKind::pre_grasp, plan.pre_grasp);
   for (const Joints& q : plan.approach) add(MoveKind::approach, q);
   add(MoveKind::grasp, plan.path.front(), GripperAction::close);
   for (std::size_t i = 1; i + 1 < plan.path.size(); ++i) add(MoveKind::carry, plan.path[i]);
   add(MoveKind::release, plan.path.back(), GripperAction::open);
   for (const Joints& q : plan.retreat) add(MoveKind::retreat, q);
-  if (travels) add(MoveKind::home, home_beside(plan.retreat.back()));
+  if (travels) add(MoveKind::home, kinematics::with_external_axes_of(*plan.home, plan.retreat.back()));
   if (plan.home) add(MoveKind::home, *plan.home);
 
   for (std::size_t k = 0; k < motion.moves.size(); ++k) {

@@ -80,6 +80,16 @@ class Joints {
   std::size_t count_ = 0;
 };
 
+/// `arm_pose` with its external axes (joints 6 …, a rail's carriage) taken from `beside`: the arm
+/// in that pose where `beside` has the carriage, as a robot on a rail travels folded at home.
+/// Expects the same size.
+inline Joints with_external_axes_of(const Joints& arm_pose, const Joints& beside) noexcept {
+  assert(arm_pose.size() == beside.size());
+  Joints q = arm_pose;
+  for (std::size_t j = kArmJoints; j < q.size(); ++j) q[j] = beside[j];
+  return q;
+}
+
 /// Σ_j (a_j − b_j)², joint by joint in index order (a.size() == b.size()).
 inline double squared_distance(const Joints& a, const Joints& b) noexcept {
   assert(a.size() == b.size());
