@@ -276,26 +276,48 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
   const std::span<const int> layers = graph.layers();
   const std::size_t n = graph.layer_count();
   const auto total = static_cast<std::size_t>(layers[n]);
-  if (first_layer == 0 || ws.cost.size() != total) {
+  const bool incremental = first_layer > 0 && ws.cost.size() == total;
+  if (!incremental) {
     ws.cost.assign(total, kInfinity);
     ws.parent.assign(total, -1);
     std::fill(ws.cost.begin(), ws.cost.begin() + layers[1], 0.0);
     first_layer = 1;
   }
+  ws.changed.assign(total, 0);
   for (std::size_t i = first_layer; i < n; ++i) {
+    const bool check_edges = graph.has_failing_edge(i);
+    const int begin = layers[i];
+    ws.stale.assign(static_cast<std::size_t>(graph.width(i)), incremental ? 0 : 1);
+    bool any_stale = !incremental;
+    if (incremental) {
+      for (int v = 0; v < graph.width(i); ++v) {
+        const int u = ws.parent[static_cast<std::size_t>(begin + v)];
+        if (u < 0) continue;  // no path reached it, and none can now
+        const bool stale = graph.vertex(i, v) == CheckState::fails || ws.changed[static_cast<std::size_t>(u)] ||
+                           (check_edges && graph.edge(i, u - layers[i - 1], v) == CheckState::fails);
+        ws.stale[static_cast<std::size_t>(v)] = stale;
+        any_stale = any_stale || stale;
+      }
+    }
+    if (!any_stale) continue;
     build_trees(graph, i - 1, ws);
     build_groups(ws);
-    const bool check_edges = graph.has_failing_edge(i);
     const std::span<const TurnBranch> targets = graph.branches(i);
     for (std::size_t b = 0; b < targets.size(); ++b) {
       const TurnBranch& to = targets[b];
-      const int to_first = layers[i] + to.first;
+      const int to_first = begin + to.first;
+      if (std::none_of(ws.stale.begin() + to.first, ws.stale.begin() + to.first + to.count,
+                       [](std::uint8_t stale) { return stale != 0; })) {
+        continue;
+      }
       const double vertex = branch_cost[graph.branch_begin(i) + b];
+      auto set = [&](std::size_t v, double cost, int parent) {
+        ws.changed[v] = ws.cost[v] != cost;
+        ws.cost[v] = cost;
+        ws.parent[v] = parent;
+      };
       if (graph.branch_state(i, static_cast<int>(b)) == CheckState::fails) {
-        for (int o = 0; o < to.count; ++o) {
-          ws.cost[static_cast<std::size_t>(to_first + o)] = kInfinity;
-          ws.parent[static_cast<std::size_t>(to_first + o)] = -1;
-        }
+        for (int o = 0; o < to.count; ++o) set(static_cast<std::size_t>(to_first + o), kInfinity, -1);
         continue;
       }
       // Carriage positions nearest in cost first: every edge from a group costs at least its
@@ -315,6 +337,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
       for (int o = 0; o < to.count; ++o) {
+        if (!ws.stale[static_cast<std::size_t>(to.first + o)]) continue;
         for (std::size_t j = 0; j < kJoints; ++j) tv[j] = (o / to.stride[j]) % to.turns[j];
         Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges};
         for (const auto& [group_bound, g] : ws.group_order) {
@@ -346,11 +369,9 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         }
         const auto v = static_cast<std::size_t>(to_first + o);
         if (scan.best_parent >= 0) {
-          ws.cost[v] = scan.best + vertex;
-          ws.parent[v] = scan.best_parent;
+          set(v, scan.best + vertex, scan.best_parent);
         } else {
-          ws.cost[v] = kInfinity;
-          ws.parent[v] = -1;
+          set(v, kInfinity, -1);
         }
       }
     }

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -70,6 +71,8 @@ class WrappedGraph {
   CheckState branch_state(std::size_t i, int b) const noexcept { return branch_state_[branch_begin_[i] + static_cast<std::size_t>(b)]; }
   /// Whether some edge into layer i is known to fail.
   bool has_failing_edge(std::size_t i) const noexcept { return failing_edges_[i] > 0; }
+  /// What is known of the edge u → v into layer i (i ≥ 1): its motion's check.
+  CheckState edge(std::size_t i, int u, int v) const noexcept { return edge_[edge_index(i, u, v)]; }
   /// What is known of the edges from local branch a of layer i − 1 at turns tu to local branch b
   /// of layer i at turns tv.
   CheckState edge_state(std::size_t i, int a, int b, const std::array<int, kinematics::kArmJoints>& tu,
@@ -149,6 +152,8 @@ struct WrappedSource {
 struct WrappedPathWorkspace {
   std::vector<double> cost;       ///< best cost to each vertex, by global vertex index
   std::vector<int> parent;        ///< previous vertex (global index) on that best path
+  std::vector<std::uint8_t> changed;  ///< per global vertex: its cost changed in this call
+  std::vector<std::uint8_t> stale;    ///< per vertex of the layer being searched: to recompute
   std::vector<double> subtree;    ///< the previous layer's lowest cost per (branch, turns prefix)
   std::vector<double> square;     ///< per (previous branch, joint, turn, target turn): (a − b)²
   std::vector<double> nearest;    ///< per (previous branch, joint, target turn): min over a
@@ -171,7 +176,11 @@ struct WrappedPathWorkspace {
 /// weight · joint_motion_term(u, v) (objectives.hpp; weight ≥ 0, the carriage's travel at
 /// carriage_m_per_rad): exactly shortest_layered_path's result (cost, path, ties) on the same graph. Layers before `first_layer` keep their costs
 /// from the previous call with `ws` (pass 0 the first time, and whenever the graph was reset):
-/// a lazy search that just dropped a vertex or an edge of layer i only recomputes from there.
+/// a lazy search that just dropped a vertex or an edge of layer i only recomputes from there,
+/// and there only the vertices whose best edge was dropped or whose best predecessor's cost
+/// changed. That is exact because checks only ever drop vertices and edges: every other
+/// candidate's cost stayed or rose, so a best edge that is still there stays best, ties included
+/// (it had the lowest index among the equal ones, and their set can only shrink).
 /// Returns kInfinity (path untouched) when no path exists.
 double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
                              WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer = 0,
