@@ -1,6 +1,7 @@
 #include "evaluate/wrapped_path.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 
 namespace pipegrasp::evaluate {
@@ -23,12 +24,11 @@ constexpr double kSlack = 1.0 - 1e-12;
 
 using Source = detail::WrappedSource;
 
-std::size_t square_at(std::size_t j, int ta, int tb) {
-  return (j * kTurns + static_cast<std::size_t>(ta)) * kTurns + static_cast<std::size_t>(tb);
-}
-
 // The search for one target vertex (layer i, local branch b, turns tv): the lowest (cost, index)
-// over the edges into it, as the dense pass's strict < over increasing indices finds it.
+// over the edges into it, as the dense pass's strict < over increasing indices finds it, and a
+// bound below which no other edge into it costs (every other edge it saw, every subtree, source
+// and group it skipped on a bound): while the best edge stays usable and costs less than that,
+// it stays the best whatever happens to the others, which only ever get dearer or go.
 struct Scan {
   const WrappedGraph& graph;
   std::size_t layer;
@@ -38,6 +38,7 @@ struct Scan {
   bool check_edges;
   double best = kInfinity;
   int best_parent = -1;
+  double runner_up = kInfinity;
   Turns tu{};
   std::array<double, kJoints + 1> rest{};  // Σ_{j ≥ k} nearest of the current source
   const Source* source = nullptr;
@@ -51,7 +52,7 @@ struct Scan {
         const std::size_t offset = prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t);
         const double reach = level[offset];
         if (reach == kInfinity) continue;
-        const double c = reach + weight * ((partial + source->square[square_at(k, t, tv[k])]) + source->carriage_square);
+        const double c = reach + weight * ((partial + source->square(k, t, tv[k])) + source->carriage_square);
         const int u = source->first + static_cast<int>(offset);
         if (c < best || (c == best && u < best_parent)) {
           tu[k] = t;
@@ -59,8 +60,11 @@ struct Scan {
               graph.edge_state(layer, source->local, target_branch, tu, tv) == CheckState::fails) {
             continue;
           }
+          runner_up = std::min(runner_up, best);
           best = c;
           best_parent = u;
+        } else {
+          runner_up = std::min(runner_up, c);
         }
       }
       return;
@@ -69,7 +73,7 @@ struct Scan {
     std::array<int, kTurns> order;
     for (int t = 0; t < n; ++t) {
       const double low = level[prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t)];
-      sum[static_cast<std::size_t>(t)] = partial + source->square[square_at(k, t, tv[k])];
+      sum[static_cast<std::size_t>(t)] = partial + source->square(k, t, tv[k]);
       bound[static_cast<std::size_t>(t)] =
           low == kInfinity ? kInfinity : low + weight * ((sum[static_cast<std::size_t>(t)] + rest[k + 1]) * kSlack);
       order[static_cast<std::size_t>(t)] = t;
@@ -84,12 +88,31 @@ struct Scan {
     for (int o = 0; o < n; ++o) {
       const int t = order[static_cast<std::size_t>(o)];
       const double b = bound[static_cast<std::size_t>(t)];
-      if (b == kInfinity || b > best) break;
+      if (b == kInfinity || b > best) {
+        runner_up = std::min(runner_up, b);
+        break;
+      }
       tu[k] = t;
       descend(k + 1, prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t), sum[static_cast<std::size_t>(t)]);
     }
   }
 };
+
+// Σ_j (a_j − b_j)² plus the carriage's term of the edge u → v into layer i, summed as Scan
+// sums it.
+double edge_motion(const WrappedGraph& graph, std::size_t i, int u, int v, double carriage_m_per_rad) {
+  const kinematics::SolutionTurns& tu = graph.turns_of(i - 1, u);
+  const kinematics::SolutionTurns& tv = graph.turns_of(i, v);
+  const TurnBranch& a = graph.branches(i - 1)[tu.branch];
+  const TurnBranch& b = graph.branches(i)[tv.branch];
+  double partial = 0.0;
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const double d = a.value[j][static_cast<std::size_t>(tu.turn[j])] - b.value[j][static_cast<std::size_t>(tv.turn[j])];
+    partial = partial + d * d;
+  }
+  const double d = (a.carriage_m - b.carriage_m) / carriage_m_per_rad;
+  return partial + d * d;
+}
 
 // The subtree minima of the previous layer's branches: level k of branch B holds, per prefix of
 // turns (t_0 … t_k), the lowest cost over the variants that start with it (∞ when none is
@@ -155,36 +178,46 @@ void build_groups(WrappedPathWorkspace& ws) {
     group.lowest = std::min(group.lowest, ws.sources[b].lowest);
   }
   ws.group_filled.assign(ws.groups.size(), 0);
+  ws.group_bound.resize(ws.groups.size());
   ws.group_order.resize(ws.groups.size());
-  constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
-  ws.square.resize(ws.sources.size() * kSquares);
-  ws.nearest.resize(ws.sources.size() * kNearest);
 }
 
-// The squared differences of sources [begin, end) to target branch `to`, per joint and pair of
-// turns, and their least per target turn.
-void fill_squares(const TurnBranch& to, double carriage_m_per_rad, WrappedPathWorkspace& ws, std::size_t begin,
-                  std::size_t end) {
-  std::vector<Source>& sources = ws.sources;
-  constexpr std::size_t kSquares = kJoints * kTurns * kTurns, kNearest = kJoints * kTurns;
+// Sources [begin, end) of layer i − 1 as seen from layer i's local branch `target`: their pair
+// blocks (per joint j the squares (a − b)² at [t_a][t_b], then after all joints the least per
+// t_b), made on first use, and the carriage's term.
+void fill_squares(const WrappedGraph& graph, std::size_t i, int target, double carriage_m_per_rad,
+                  WrappedPathWorkspace& ws, std::size_t begin, std::size_t end) {
+  const TurnBranch& to = graph.branches(i)[static_cast<std::size_t>(target)];
   for (std::size_t b = begin; b < end; ++b) {
-    Source& s = sources[b];
-    double* square = ws.square.data() + b * kSquares;
-    double* nearest = ws.nearest.data() + b * kNearest;
+    Source& s = ws.sources[b];
+    std::size_t size = 0;
     for (std::size_t j = 0; j < kJoints; ++j) {
-      for (int tb = 0; tb < to.turns[j]; ++tb) {
-        double low = kInfinity;
-        for (int ta = 0; ta < s.branch->turns[j]; ++ta) {
-          const double d = s.branch->value[j][static_cast<std::size_t>(ta)] - to.value[j][static_cast<std::size_t>(tb)];
-          const double dd = d * d;
-          square[square_at(j, ta, tb)] = dd;
-          low = std::min(low, dd);
-        }
-        nearest[j * kTurns + static_cast<std::size_t>(tb)] = low;
-      }
+      s.square_offset[j] = size;
+      s.target_turns[j] = to.turns[j];
+      size += static_cast<std::size_t>(s.branch->turns[j] * to.turns[j]);
     }
-    s.square = square;
-    s.nearest = nearest;
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      s.nearest_offset[j] = size;
+      size += static_cast<std::size_t>(to.turns[j]);
+    }
+    const std::size_t pair = graph.pair_index(i, s.local, target);
+    s.squares = ws.pair_squares.find(pair);
+    if (!s.squares) {
+      double* block = ws.pair_squares.make(pair, size);
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        for (int tb = 0; tb < to.turns[j]; ++tb) {
+          double low = kInfinity;
+          for (int ta = 0; ta < s.branch->turns[j]; ++ta) {
+            const double d = s.branch->value[j][static_cast<std::size_t>(ta)] - to.value[j][static_cast<std::size_t>(tb)];
+            const double dd = d * d;
+            block[s.square_offset[j] + static_cast<std::size_t>(ta * to.turns[j] + tb)] = dd;
+            low = std::min(low, dd);
+          }
+          block[s.nearest_offset[j] + static_cast<std::size_t>(tb)] = low;
+        }
+      }
+      s.squares = block;
+    }
     const double d = (s.branch->carriage_m - to.carriage_m) / carriage_m_per_rad;
     s.carriage_square = d * d;
   }
@@ -192,8 +225,41 @@ void fill_squares(const TurnBranch& to, double carriage_m_per_rad, WrappedPathWo
 
 }  // namespace
 
+void detail::PairSquares::bind(const WrappedGraph& graph) {
+  if (generation_ == graph.generation()) return;
+  generation_ = graph.generation();
+  if (++stamp_now_ == 0) {  // the stamps wrapped round: none may look current
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_now_ = 1;
+  }
+  if (stamp_.size() < graph.pair_count()) {
+    stamp_.resize(graph.pair_count(), 0);
+    block_.resize(graph.pair_count(), nullptr);
+  }
+  chunk_ = 0;
+  used_ = 0;
+}
+
+double* detail::PairSquares::make(std::size_t pair, std::size_t size) {
+  assert(size <= kChunk);
+  if (chunk_ < chunks_.size() && used_ + size > kChunk) {
+    ++chunk_;
+    used_ = 0;
+  }
+  if (chunk_ == chunks_.size()) chunks_.push_back(std::make_unique<double[]>(kChunk));
+  double* block = chunks_[chunk_].get() + used_;
+  used_ += size;
+  stamp_[pair] = stamp_now_;
+  block_[pair] = block;
+  return block;
+}
+
 void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinematics::Joints> vertices,
                          std::span<const kinematics::SolutionTurns> turns) {
+  // Unique over every graph of the process, so that a workspace never takes another graph's
+  // blocks for this one's.
+  static std::atomic<std::uint64_t> last_generation{0};
+  generation_ = last_generation.fetch_add(1, std::memory_order_relaxed) + 1;
   layers_ = layer_begin;
   turns_ = turns;
   const std::size_t n = layer_begin.size() - 1;
@@ -284,17 +350,36 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
     first_layer = 1;
   }
   ws.changed.assign(total, 0);
+  ws.pair_squares.bind(graph);
+  ws.runner_up.resize(total);
   for (std::size_t i = first_layer; i < n; ++i) {
     const bool check_edges = graph.has_failing_edge(i);
     const int begin = layers[i];
+    auto set = [&](std::size_t v, double cost, int parent) {
+      ws.changed[v] = ws.cost[v] != cost;
+      ws.cost[v] = cost;
+      ws.parent[v] = parent;
+    };
     ws.stale.assign(static_cast<std::size_t>(graph.width(i)), incremental ? 0 : 1);
     bool any_stale = !incremental;
     if (incremental) {
       for (int v = 0; v < graph.width(i); ++v) {
-        const int u = ws.parent[static_cast<std::size_t>(begin + v)];
+        const auto vg = static_cast<std::size_t>(begin + v);
+        const int u = ws.parent[vg];
         if (u < 0) continue;  // no path reached it, and none can now
-        const bool stale = graph.vertex(i, v) == CheckState::fails || ws.changed[static_cast<std::size_t>(u)] ||
-                           (check_edges && graph.edge(i, u - layers[i - 1], v) == CheckState::fails);
+        const int ul = u - layers[i - 1];
+        bool stale = graph.vertex(i, v) == CheckState::fails ||
+                     (check_edges && graph.edge(i, ul, v) == CheckState::fails);
+        if (!stale && ws.changed[static_cast<std::size_t>(u)]) {
+          // The same edge at its predecessor's new cost, as the scan computes it.
+          const double c = ws.cost[static_cast<std::size_t>(u)] +
+                           weight * edge_motion(graph, i, ul, v, carriage_m_per_rad);
+          if (c < ws.runner_up[vg]) {
+            set(vg, c + branch_cost[graph.branch_begin(i) + graph.branch_of(i, v)], u);
+          } else {
+            stale = true;
+          }
+        }
         ws.stale[static_cast<std::size_t>(v)] = stale;
         any_stale = any_stale || stale;
       }
@@ -311,11 +396,6 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         continue;
       }
       const double vertex = branch_cost[graph.branch_begin(i) + b];
-      auto set = [&](std::size_t v, double cost, int parent) {
-        ws.changed[v] = ws.cost[v] != cost;
-        ws.cost[v] = cost;
-        ws.parent[v] = parent;
-      };
       if (graph.branch_state(i, static_cast<int>(b)) == CheckState::fails) {
         for (int o = 0; o < to.count; ++o) set(static_cast<std::size_t>(to_first + o), kInfinity, -1);
         continue;
@@ -341,33 +421,59 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         for (std::size_t j = 0; j < kJoints; ++j) tv[j] = (o / to.stride[j]) % to.turns[j];
         Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges};
         for (const auto& [group_bound, g] : ws.group_order) {
-          if (group_bound == kInfinity || group_bound > scan.best) break;
+          if (group_bound == kInfinity || group_bound > scan.best) {
+            scan.runner_up = std::min(scan.runner_up, group_bound);
+            break;
+          }
           const auto& group = ws.groups[g];
           if (!ws.group_filled[g]) {
             ws.group_filled[g] = 1;
-            fill_squares(to, carriage_m_per_rad, ws, group.begin, group.end);
+            fill_squares(graph, i, static_cast<int>(b), carriage_m_per_rad, ws, group.begin, group.end);
+            // The group's bound for any target variant: each joint's term at its least over
+            // the target's turns.
+            double low = kInfinity;
+            for (std::size_t k = group.begin; k < group.end; ++k) {
+              const Source& s = ws.sources[k];
+              if (s.lowest == kInfinity) continue;
+              double rest = s.carriage_square;
+              for (std::size_t j = kJoints; j-- > 0;) {
+                double least = s.nearest(j, 0);
+                for (int tb = 1; tb < to.turns[j]; ++tb) least = std::min(least, s.nearest(j, tb));
+                rest += least;
+              }
+              low = std::min(low, s.lowest + weight * (rest * kSlack));
+            }
+            ws.group_bound[g] = low;
+          }
+          if (ws.group_bound[g] > scan.best) {
+            scan.runner_up = std::min(scan.runner_up, ws.group_bound[g]);
+            continue;
           }
           std::size_t ordered = 0;
           for (std::size_t k = group.begin; k < group.end; ++k) {
             const Source& s = ws.sources[k];
             if (s.lowest == kInfinity) continue;
             double rest = s.carriage_square;
-            for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest[j * kTurns + static_cast<std::size_t>(tv[j])];
+            for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest(j, tv[j]);
             order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
           }
           std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ordered),
                     [](const auto& a, const auto& c) { return a.first < c.first; });
           for (std::size_t k = 0; k < ordered; ++k) {
-            if (order[k].first > scan.best) break;
+            if (order[k].first > scan.best) {
+              scan.runner_up = std::min(scan.runner_up, order[k].first);
+              break;
+            }
             scan.source = order[k].second;
             scan.rest[kJoints] = scan.source->carriage_square;
             for (std::size_t j = kJoints; j-- > 0;) {
-              scan.rest[j] = scan.source->nearest[j * kTurns + static_cast<std::size_t>(tv[j])] + scan.rest[j + 1];
+              scan.rest[j] = scan.source->nearest(j, tv[j]) + scan.rest[j + 1];
             }
             scan.descend(0, 0, 0.0);
           }
         }
         const auto v = static_cast<std::size_t>(to_first + o);
+        ws.runner_up[v] = scan.runner_up;
         if (scan.best_parent >= 0) {
           set(v, scan.best + vertex, scan.best_parent);
         } else {

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -65,12 +66,26 @@ class WrappedGraph {
     return std::span<const TurnBranch>(branches_).subspan(branch_begin_[i], branch_begin_[i + 1] - branch_begin_[i]);
   }
   std::size_t branch_begin(std::size_t i) const noexcept { return branch_begin_[i]; }
+  /// Vertex v of layer i's branch (local index) and turns.
+  const kinematics::SolutionTurns& turns_of(std::size_t i, int v) const noexcept {
+    return turns_[static_cast<std::size_t>(layers_[i] + v)];
+  }
+  int branch_of(std::size_t i, int v) const noexcept { return turns_of(i, v).branch; }
   /// What is known of vertex v of layer i: its branch's check.
   CheckState vertex(std::size_t i, int v) const noexcept { return branch_state_[branch_index(i, v)]; }
   /// What is known of layer i's local branch b.
   CheckState branch_state(std::size_t i, int b) const noexcept { return branch_state_[branch_begin_[i] + static_cast<std::size_t>(b)]; }
   /// Whether some edge into layer i is known to fail.
   bool has_failing_edge(std::size_t i) const noexcept { return failing_edges_[i] > 0; }
+  /// Index of the pair (local branch a of layer i − 1, local branch b of layer i) among the
+  /// graph's branch pairs, < pair_count().
+  std::size_t pair_index(std::size_t i, int a, int b) const noexcept {
+    return pair_begin_[i] + static_cast<std::size_t>(a) * branches(i).size() + static_cast<std::size_t>(b);
+  }
+  std::size_t pair_count() const noexcept { return pairs_.size(); }
+  /// Changes on every reset() and differs between graphs: what a workspace derived from the
+  /// branches stays valid while it does.
+  std::uint64_t generation() const noexcept { return generation_; }
   /// What is known of the edge u → v into layer i (i ≥ 1): its motion's check.
   CheckState edge(std::size_t i, int u, int v) const noexcept { return edge_[edge_index(i, u, v)]; }
   /// What is known of the edges from local branch a of layer i − 1 at turns tu to local branch b
@@ -131,6 +146,7 @@ class WrappedGraph {
   std::vector<CheckState> edge_;           // per edge motion; unknown except at checked_
   std::vector<std::size_t> checked_;
   std::vector<int> failing_edges_;         // per layer i ≥ 1
+  std::uint64_t generation_ = 0;
 };
 
 namespace detail {
@@ -141,10 +157,42 @@ struct WrappedSource {
   int first = 0;                    ///< global index of its first variant
   const double* tree = nullptr;     ///< its subtree minima, level k (joints 0 … k fixed) at tree + level[k]
   std::array<std::size_t, kinematics::kArmJoints> level{};
-  const double* square = nullptr;   ///< (a − b)² at [j][t_a][t_b], b the target branch's values
-  const double* nearest = nullptr;  ///< min over t_a of (a − b)² at [j][t_b]
+  /// (a − b)² of joint j's values a at turn t_a and the target branch's b at t_b.
+  double square(std::size_t j, int ta, int tb) const noexcept {
+    return squares[square_offset[j] + static_cast<std::size_t>(ta * target_turns[j] + tb)];
+  }
+  /// min over t_a of (a − b)² for joint j at the target's turn t_b.
+  double nearest(std::size_t j, int tb) const noexcept { return squares[nearest_offset[j] + static_cast<std::size_t>(tb)]; }
+  const double* squares = nullptr;  ///< its pair block (see fill_squares)
+  std::array<std::size_t, kinematics::kArmJoints> square_offset{}, nearest_offset{};
+  std::array<int, kinematics::kArmJoints> target_turns{};
   double carriage_square = 0;       ///< ((s_a − s_b) / scale)²: the carriage's term, the same for all variants
   double lowest = kInfinity;        ///< the lowest cost of its variants
+};
+
+/// The squared joint differences of branch pairs, computed once per pair while one graph is
+/// searched: they depend on the branches' values alone, and a lazy search asks for the same
+/// pairs again after every failed check. Blocks live in chunks that are kept between graphs, so
+/// pointers to them stay valid and a warm memo does not allocate.
+class PairSquares {
+ public:
+  /// Forget every block unless they were made for `graph` as it is (its generation).
+  void bind(const WrappedGraph& graph);
+  /// The block of pair `pair`, nullptr when not made yet.
+  const double* find(std::size_t pair) const noexcept {
+    return stamp_[pair] == stamp_now_ ? block_[pair] : nullptr;
+  }
+  /// A new block of `size` doubles for pair `pair` (size ≤ kChunk).
+  double* make(std::size_t pair, std::size_t size);
+
+ private:
+  static constexpr std::size_t kChunk = 1 << 15;
+  std::uint64_t generation_ = 0;  // graph generations start at 1
+  std::uint32_t stamp_now_ = 0;
+  std::vector<std::uint32_t> stamp_;  // per pair: the binding its block belongs to
+  std::vector<double*> block_;
+  std::vector<std::unique_ptr<double[]>> chunks_;
+  std::size_t chunk_ = 0, used_ = 0;  // the chunk being filled and how much of it is used
 };
 }  // namespace detail
 
@@ -153,10 +201,10 @@ struct WrappedPathWorkspace {
   std::vector<double> cost;       ///< best cost to each vertex, by global vertex index
   std::vector<int> parent;        ///< previous vertex (global index) on that best path
   std::vector<std::uint8_t> changed;  ///< per global vertex: its cost changed in this call
+  std::vector<double> runner_up;      ///< per global vertex: no edge but its best costs less (Scan)
   std::vector<std::uint8_t> stale;    ///< per vertex of the layer being searched: to recompute
   std::vector<double> subtree;    ///< the previous layer's lowest cost per (branch, turns prefix)
-  std::vector<double> square;     ///< per (previous branch, joint, turn, target turn): (a − b)²
-  std::vector<double> nearest;    ///< per (previous branch, joint, target turn): min over a
+  detail::PairSquares pair_squares;
   std::vector<detail::WrappedSource> sources;
   std::vector<std::pair<double, const detail::WrappedSource*>> source_order;
   /// The previous layer's branches by carriage position (one group without a rail): the range
@@ -169,6 +217,7 @@ struct WrappedPathWorkspace {
   std::vector<CarriageGroup> groups;
   std::vector<std::pair<double, std::size_t>> group_order;  ///< (bound, group) for one target branch
   std::vector<std::uint8_t> group_filled;                   ///< squares filled for the target branch
+  std::vector<double> group_bound;  ///< once filled: the least cost of an edge from the group into the target branch
 };
 
 /// The cheapest path of `graph` through vertices and edges not known to fail, with vertex cost

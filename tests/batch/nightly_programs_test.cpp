@@ -75,7 +75,7 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
   ASSERT_EQ(status_, 2) << read_file(out_.string() + ".stderr");
 
   std::set<std::string> robots_with_feasible_order, vendor_formats_read, carriage_travels;
-  bool transfer_read = false;
+  bool transfer_read = false, kuka_transfer_read = false;
   int orders_read = 0;
   for (const auto& entry : fs::directory_iterator(out_)) {
     const fs::path result_file = entry.path() / "result.json";
@@ -163,13 +163,15 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
       EXPECT_NE(report.find("\"name\":\"carriage\",\"group\":\"robot\""), std::string::npos)
           << "the 3D view moves the carriage with the robot";
     }
+    if (result["order"] == "pipe1-transfer-kuka") kuka_transfer_read = true;
     ++orders_read;
   }
   EXPECT_TRUE(transfer_read) << "the rail transfer order is feasible";
+  EXPECT_TRUE(kuka_transfer_read) << "the rail transfer on the KUKA is feasible";
   EXPECT_GE(orders_read, 3);
   EXPECT_EQ(vendor_formats_read, (std::set<std::string>{"krl", "rapid", "urscript"}));
-  // The transfer order's programs carry the rail's axis, and it moves.
-  EXPECT_EQ(carriage_travels, (std::set<std::string>{"rapid", "ros"}));
+  // The transfer orders' programs carry the rail's axis, and it moves.
+  EXPECT_EQ(carriage_travels, (std::set<std::string>{"krl", "rapid", "ros"}));
   std::set<std::string> shipped;
   for (const auto& entry : fs::directory_iterator(fs::path(PIPEGRASP_SOURCE_DIR) / "jobs" / "robots")) {
     if (entry.path().extension() == ".yaml") shipped.insert(entry.path().filename().string());
