@@ -8,8 +8,9 @@ if(TARGET pipegrasp)
   # kill -9 at every rename (strace), signals, directory loops.
   pipegrasp_add_test(batch_fault_tests SOURCES faults_test.cpp LIBS nlohmann_json::nlohmann_json)
   add_dependencies(batch_fault_tests pipegrasp)
-  # The nightly batch as shipped: a feasible order per robot, its programs read back.
-  pipegrasp_add_test(nightly_programs_tests
+  # The nightly batch as shipped: a feasible order per robot, its programs read back; one
+  # process, so that the batch runs once for all of its tests.
+  pipegrasp_add_test(nightly_programs_tests ONE_PROCESS NightlyPrograms
     SOURCES nightly_programs_test.cpp ${PROJECT_SOURCE_DIR}/tests/export/readers.cpp
     LIBS pipegrasp_kinematics yaml-cpp nlohmann_json::nlohmann_json)
   target_include_directories(nightly_programs_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/export)
