@@ -1,9 +1,12 @@
-# Certified optimum of the rail transfer (jobs/nightly/pipe1-transfer.yaml: paper Pipe1 carried
-# 2.55 m along the FIAB with the carriage free, on its 10 mm x 10 deg x {0, 180} grid), recorded
-# as jobs/benchmark/known_optima.yaml records the paper pipes'. Produced with evaluator version 2 by
-#   build/pipegrasp run jobs/nightly/pipe1-transfer.yaml --algo exhaustive --cache off
-# (67 s on 2 cores). With the carriage locked at the robot_mount no grasp of the grid reaches
-# every waypoint (tests/evaluate/wrapped_evaluation_test.cpp, Rail.*).
+# Certified optima of the rail transfers (jobs/nightly/pipe1-transfer.yaml on the ABB IRB 2400 and
+# pipe1-transfer-kuka.yaml on the KUKA KR 16-2: paper Pipe1 carried 2.55 m along the FIAB with
+# the carriage free, on the 10 mm x 10 deg x {0, 180} grid), recorded as
+# jobs/benchmark/known_optima.yaml records the paper pipes'. Produced with evaluator version 2 by
+#   build/pipegrasp run jobs/nightly/<order> --algo exhaustive --cache off
+# (the ABB's 67 s on 2 cores; the KUKA's 326 s of CPU on one thread: its A4 and A6 turn twice,
+# four times the vertices per carriage position). With the carriage locked at the robot_mount no
+# grasp of the ABB's grid reaches every waypoint (tests/evaluate/wrapped_evaluation_test.cpp,
+# Rail.*).
 optima:
   - order: pipe1-transfer.yaml
     id: pipe1-transfer
@@ -13,3 +16,11 @@ optima:
     reachable: 7418
     near_optimal_count: 2
     near_optimal: "S1 len 80 mm x phi -50 deg, theta 0/180"
+  - order: pipe1-transfer-kuka.yaml
+    id: pipe1-transfer-kuka
+    grasp: "S5:330:-110:0"
+    total: 39.955990569114356
+    grid_size: 9432
+    reachable: 8628
+    near_optimal_count: 2
+    near_optimal: "S5 len 330 mm x phi -110 deg, theta 0/180"

@@ -152,18 +152,24 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
         EXPECT_EQ(program.gripper_output, robot.controller().gripper_output);
       }
     }
-    if (result["order"] == "pipe1-transfer") {
+    const std::string order_id = result["order"];
+    if (order_id == "pipe1-transfer" || order_id == "pipe1-transfer-kuka") {
       // The Bees Algorithm (Str3, the order's seed) reaches the transfer's certified optimum.
       const YAML::Node known = YAML::LoadFile(std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/benchmark/known_transfer_optima.yaml");
-      EXPECT_EQ(result["grasp"]["label"].get<std::string>(), known["optima"][0]["grasp"].as<std::string>());
-      EXPECT_NEAR(result["cost"]["total"].get<double>(), known["optima"][0]["total"].as<double>(), 1e-9);
-      transfer_read = true;
+      bool recorded = false;
+      for (const auto& optimum : known["optima"]) {
+        if (optimum["id"].as<std::string>() != order_id) continue;
+        recorded = true;
+        EXPECT_EQ(result["grasp"]["label"].get<std::string>(), optimum["grasp"].as<std::string>()) << order_id;
+        EXPECT_NEAR(result["cost"]["total"].get<double>(), optimum["total"].as<double>(), 1e-9) << order_id;
+      }
+      EXPECT_TRUE(recorded) << order_id << " has a recorded optimum";
+      (order_id == "pipe1-transfer" ? transfer_read : kuka_transfer_read) = true;
       const std::string report = read_file(entry.path() / "report.html");
       EXPECT_NE(report.find("<th>carriage (mm)</th>"), std::string::npos) << "the report shows the carriage per waypoint";
       EXPECT_NE(report.find("\"name\":\"carriage\",\"group\":\"robot\""), std::string::npos)
           << "the 3D view moves the carriage with the robot";
     }
-    if (result["order"] == "pipe1-transfer-kuka") kuka_transfer_read = true;
     ++orders_read;
   }
   EXPECT_TRUE(transfer_read) << "the rail transfer order is feasible";
