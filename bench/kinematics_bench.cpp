@@ -152,8 +152,9 @@ void BM_NumericIk(benchmark::State& state, const std::string& name) {
   BENCHMARK_CAPTURE(fn, kuka_kr6_r700_sixx, std::string("kuka_kr6_r700_sixx")); \
   BENCHMARK_CAPTURE(fn, ur10e, std::string("ur10e"))
 
-#define PIPEGRASP_OPW_BENCH(fn)                                         \
-  BENCHMARK_CAPTURE(fn, abb_irb2400_10, std::string("abb_irb2400_10")); \
+#define PIPEGRASP_OPW_BENCH(fn)                                                 \
+  BENCHMARK_CAPTURE(fn, abb_irb2400_10, std::string("abb_irb2400_10"));         \
+  BENCHMARK_CAPTURE(fn, kuka_kr16_2, std::string("kuka_kr16_2"));               \
   BENCHMARK_CAPTURE(fn, kuka_kr6_r700_sixx, std::string("kuka_kr6_r700_sixx"))
 
 PIPEGRASP_ROBOT_BENCH(BM_IkAllSolutions);

@@ -1,6 +1,8 @@
 #include "kinematics/analytic.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -27,14 +29,41 @@ bool clamp_unit(double& x) {
   return true;
 }
 
+// The robot's joint value of the model's angle θ_j.
+template <typename Model>
+double joint_value(const Model& m, std::size_t j, double theta) {
+  return wrap_to_pi((theta + m.offset[j]) * m.sign[j]);
+}
+
 template <typename Model>
 void emit(const Model& m, const double (&theta)[kArmJoints], AnalyticSolutions& out) {
   ArmJoints q;
   for (std::size_t i = 0; i < kArmJoints; ++i) {
-    q[i] = wrap_to_pi((theta[i] + m.offset[i]) * m.sign[i]);
+    q[i] = joint_value(m, i, theta[i]);
     if (!std::isfinite(q[i])) return;
   }
   if (out.count < AnalyticSolutions::kCapacity) out.q[out.count++] = q;
+}
+
+// As emit, for a branch whose joints 0–2 (finite) are known and θ4, θ5, θ6 are given.
+void emit_wrist(const OpwModel& m, const double (&arm_q)[3], double t4, double t5, double t6,
+                AnalyticSolutions& out) {
+  const ArmJoints q = {arm_q[0], arm_q[1], arm_q[2], joint_value(m, 3, t4), joint_value(m, 4, t5),
+                       joint_value(m, 5, t6)};
+  if (!(std::isfinite(q[3]) && std::isfinite(q[4]) && std::isfinite(q[5]))) return;
+  if (out.count < AnalyticSolutions::kCapacity) out.q[out.count++] = q;
+}
+
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+// Records an unfinished branch by its joints 0–2 (kUnknown where not computed).
+void skip(const double (&q)[LeadingJointRanges::kJoints], AnalyticSolutions& out) {
+  out.skipped[static_cast<std::size_t>(out.skipped_count++)] = {q[0], q[1], q[2], kUnknown, kUnknown, kUnknown};
+}
+
+// Whether a branch may go on with θ_j, which gives joint value q: true without ranges.
+bool usable(const LeadingJointRanges* ranges, std::size_t j, double q) {
+  return !ranges || lowest_turn_from(q, ranges->lower[j]) <= ranges->upper[j];
 }
 
 // ----- OPW ----------------------------------------------------------------------------------
@@ -51,7 +80,8 @@ Eigen::Isometry3d forward(const OpwParameters& p, const double (&t)[kArmJoints])
 
 // Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3);
 // c1, s1 are cos θ1, sin θ1, shared by the two elbow branches of a shoulder branch.
-void opw_wrist(const OpwModel& m, double t1, double c1, double s1, double t2, double t3,
+// arm_q holds the joint values of θ1, θ2, θ3, which both wrist branches share.
+void opw_wrist(const OpwModel& m, const double (&arm_q)[3], double c1, double s1, double t2, double t3,
                const Eigen::Matrix3d& r, AnalyticSolutions& out) {
   const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
   Eigen::Matrix3d r0c;
@@ -67,11 +97,10 @@ void opw_wrist(const OpwModel& m, double t1, double c1, double s1, double t2, do
   const double c5 = w(2, 2) / norm5, sn5 = s5 / norm5;
   const double t6 =
       std::atan2(-s4 * w(0, 0) + c4 * w(1, 0), c5 * (c4 * w(0, 0) + s4 * w(1, 0)) - sn5 * w(2, 0));
-  const double a[kArmJoints] = {t1, t2, t3, t4, t5, t6};
-  emit(m, a, out);
+  if (!(std::isfinite(arm_q[0]) && std::isfinite(arm_q[1]) && std::isfinite(arm_q[2]))) return;
+  emit_wrist(m, arm_q, t4, t5, t6, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
-  const double b[kArmJoints] = {t1, t2, t3, t4 + kPi, -t5, t6 + kPi};
-  emit(m, b, out);
+  emit_wrist(m, arm_q, t4 + kPi, -t5, t6 + kPi, out);
 }
 
 // The branches share what they can, and every shared value is the one a separate evaluation
@@ -85,7 +114,27 @@ struct ReachExcess {
   void add(double excess) { metres = std::min(metres, std::max(0.0, excess)); }
 };
 
-void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess) {
+// The forearm's length k from axis 3 to the wrist centre and its angle ψ3 to the arm's axis:
+// constants of the model, remembered per thread for the model solved last (solves of one
+// robot come in long runs), so that ψ3's arc tangent is not paid per pose.
+struct ElbowConstants {
+  std::uint64_t a2_bits = 0, c3_bits = 0;
+  bool valid = false;
+  double k2 = 0, k = 0, psi3 = 0;
+};
+
+const ElbowConstants& elbow_constants_of(const OpwParameters& p) {
+  thread_local ElbowConstants memo;
+  const auto a2_bits = std::bit_cast<std::uint64_t>(p.a2), c3_bits = std::bit_cast<std::uint64_t>(p.c3);
+  if (!memo.valid || memo.a2_bits != a2_bits || memo.c3_bits != c3_bits) {
+    const double k2 = p.a2 * p.a2 + p.c3 * p.c3;
+    memo = {a2_bits, c3_bits, true, k2, std::sqrt(k2), std::atan2(p.a2, p.c3)};
+  }
+  return memo;
+}
+
+void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess,
+             const LeadingJointRanges* ranges) {
   const OpwParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d c = pose.translation() - p.c4 * r.col(2);  // wrist centre
@@ -105,9 +154,8 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
                             no_lateral_offset ? phi - kPi : phi - std::atan2(p.b, -n)};
   const double ux[2] = {n - p.a1, -n - p.a1};
   const double uz = c.z() - p.c1;
-  const double k2 = p.a2 * p.a2 + p.c3 * p.c3;
-  const double k = std::sqrt(k2);
-  const double psi3 = std::atan2(p.a2, p.c3);
+  const ElbowConstants& elbow_constants = elbow_constants_of(p);
+  const double k2 = elbow_constants.k2, k = elbow_constants.k, psi3 = elbow_constants.psi3;
   for (int i = 0; i < 2; ++i) {
     const double s2 = ux[i] * ux[i] + uz * uz;
     double cos_delta = (s2 - p.c2 * p.c2 - k2) / (2.0 * p.c2 * k);
@@ -116,12 +164,41 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
       if (excess) excess->add(std::max(std::fabs(p.c2 - k) - std::sqrt(s2), std::sqrt(s2) - (p.c2 + k)));
       continue;
     }
+    // Joint values as far as known, per elbow branch: joint 0, then 2 (from δ alone), then 1.
+    double q[2][LeadingJointRanges::kJoints] = {{kUnknown, kUnknown, kUnknown}, {kUnknown, kUnknown, kUnknown}};
+    q[0][0] = q[1][0] = joint_value(m, 0, theta1[i]);
+    if (!usable(ranges, 0, q[0][0])) {
+      skip(q[0], out);
+      continue;
+    }
     const double d = std::acos(cos_delta);
+    const double theta3[2] = {d - psi3, -d - psi3};
+    bool elbow_usable[2];
+    for (int e = 0; e < 2; ++e) {
+      q[e][2] = joint_value(m, 2, theta3[e]);
+      elbow_usable[e] = usable(ranges, 2, q[e][2]);
+      if (!elbow_usable[e]) skip(q[e], out);
+    }
+    if (!elbow_usable[0] && !elbow_usable[1]) continue;
     const double reach_angle = std::atan2(ux[i], uz);
     const double elbow = std::atan2(k * std::sin(d), p.c2 + k * std::cos(d));
-    const double c1 = std::cos(theta1[i]), s1 = std::sin(theta1[i]);
-    opw_wrist(m, theta1[i], c1, s1, reach_angle - elbow, d - psi3, r, out);
-    opw_wrist(m, theta1[i], c1, s1, reach_angle + elbow, -d - psi3, r, out);
+    const double theta2[2] = {reach_angle - elbow, reach_angle + elbow};
+    double c1 = 0.0, s1 = 0.0;
+    bool shoulder_trig = false;
+    for (int e = 0; e < 2; ++e) {
+      if (!elbow_usable[e]) continue;
+      q[e][1] = joint_value(m, 1, theta2[e]);
+      if (!usable(ranges, 1, q[e][1])) {
+        skip(q[e], out);
+        continue;
+      }
+      if (!shoulder_trig) {
+        c1 = std::cos(theta1[i]);
+        s1 = std::sin(theta1[i]);
+        shoulder_trig = true;
+      }
+      opw_wrist(m, q[e], c1, s1, theta2[e], theta3[e], r, out);
+    }
   }
 }
 
@@ -185,7 +262,8 @@ double ur_singular_wrist(const UrParameters& p, double s1, double c1, const Eige
   return std::atan2(-z4.dot(r.col(0)), -z4.dot(r.col(1)));
 }
 
-void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess) {
+void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions& out, ReachExcess* excess,
+             const LeadingJointRanges* /*ranges: every branch is computed*/) {
   const UrParameters& p = m.geometry;
   const Eigen::Matrix3d& r = pose.linear();
   const Eigen::Vector3d& pos = pose.translation();
@@ -263,13 +341,21 @@ Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const ArmJoints& 
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       AnalyticSolutions& out) noexcept {
   out.count = 0;
-  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, nullptr); }, model);
+  out.skipped_count = 0;
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, nullptr, nullptr); }, model);
+}
+
+void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
+                      const LeadingJointRanges& usable, AnalyticSolutions& out) noexcept {
+  out.count = 0;
+  out.skipped_count = 0;
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, nullptr, &usable); }, model);
 }
 
 double analytic_reach_excess(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange) noexcept {
   AnalyticSolutions out;
   ReachExcess excess;
-  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, &excess); }, model);
+  std::visit([&](const auto& m) { inverse(m, base_T_flange, out, &excess, nullptr); }, model);
   return out.count > 0 ? 0.0 : excess.metres;
 }
 

@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <variant>
 
 #include "kinematics/types.hpp"
@@ -55,11 +57,34 @@ const std::array<double, kArmJoints>& model_offsets(const AnalyticModel& model) 
 Eigen::Isometry3d analytic_forward(const AnalyticModel& model, const ArmJoints& q) noexcept;
 
 /// The branches of one closed-form solve, before joint limits: at most 8 (4 arm × 2 wrist).
+/// Entries past the counts are unspecified.
 struct AnalyticSolutions {
   static constexpr int kCapacity = 8;
-  std::array<ArmJoints, kCapacity> q{};
+  std::array<ArmJoints, kCapacity> q;
   int count = 0;
+  /// Solving within LeadingJointRanges: the arm configurations left unfinished because joint 0,
+  /// 1 or 2 lies outside them, each with the joint values computed before it was left and NaN
+  /// for the others (always the wrist's). One entry stands for all the branches it would have
+  /// given (the two wrist branches, or the whole shoulder branch when joint 0 is outside).
+  std::array<ArmJoints, kCapacity> skipped;
+  int skipped_count = 0;
 };
+
+/// The values of the arm's joints 0–2 (rad) a caller can use, so that a solve leaves a branch
+/// unfinished as soon as one of them is known to be unusable: joint j's value q is usable when
+/// some q + 2πk (k integer) lies in [lower[j], upper[j]], that is when
+/// lowest_turn_from(q, lower[j]) <= upper[j].
+struct LeadingJointRanges {
+  static constexpr std::size_t kJoints = 3;
+  std::array<double, kJoints> lower, upper;
+};
+
+/// q + 2πk for the least integer k that puts it at or above `lower` (up to rounding; callers
+/// compare its result with their bound, so both must use this one expression).
+inline double lowest_turn_from(double q, double lower) noexcept {
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  return q + kTurn * std::ceil((lower - q) / kTurn);
+}
 
 /// Every branch of the closed form for the end-frame pose `base_T_flange` (a rigid transform).
 /// Guarantees: each returned q has finite values wrapped to (−π, π] and reproduces the pose up to
@@ -69,6 +94,12 @@ struct AnalyticSolutions {
 /// and elbow singularities two branches may coincide. Joint limits are not applied.
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       AnalyticSolutions& out) noexcept;
+
+/// analytic_inverse's branches, in its order and bit for bit the same, less those whose joint
+/// 0, 1 or 2 is unusable by `usable`: these are listed in out.skipped instead, which saves the
+/// trigonometry of their remaining joints. OPW only; for UR every branch is computed (no skips).
+void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
+                      const LeadingJointRanges& usable, AnalyticSolutions& out) noexcept;
 
 /// How far the end-frame pose `base_T_flange` is out of the arm's reach (m): 0 when the closed
 /// form has a branch for it (analytic_inverse's count > 0), else the least distance, over the

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/pose.hpp"
@@ -23,6 +24,28 @@ bool same_branch(const ArmJoints& a, const ArmJoints& b) {
     if (angular_distance(a[i], b[i]) > kDuplicateTolerance) return false;
   }
   return true;
+}
+
+// Whether a and b agree bit for bit on their first `count` values.
+bool same_bits(const ArmJoints& a, const ArmJoints& b, std::size_t count) {
+  return std::memcmp(a.data(), b.data(), count * sizeof(double)) == 0;
+}
+
+// Whether some branch of `raw` agrees with one it left unfinished on the joints computed for
+// that one: then the unfinished branch might have been a duplicate that hid it.
+bool near_skipped(const AnalyticSolutions& raw) {
+  for (int s = 0; s < raw.count; ++s) {
+    for (int u = 0; u < raw.skipped_count; ++u) {
+      const ArmJoints& skipped = raw.skipped[static_cast<std::size_t>(u)];
+      bool near = true;
+      for (std::size_t i = 0; i < LeadingJointRanges::kJoints && near; ++i) {
+        near = std::isnan(skipped[i]) ||
+               angular_distance(raw.q[static_cast<std::size_t>(s)][i], skipped[i]) <= kDuplicateTolerance;
+      }
+      if (near) return true;
+    }
+  }
+  return false;
 }
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -53,9 +76,29 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
   Eigen::Isometry3d mount_relative_tcp = world_T_tcp;  // the TCP as seen with the carriage at 0
   if (on_rail) mount_relative_tcp.translation() -= robot.rail()->direction * carriage_m;
   const Eigen::Isometry3d base_T_flange = robot.base_T_world() * mount_relative_tcp * robot.tcp_T_flange();
-  AnalyticSolutions raw;
-  analytic_inverse(robot.analytic_model(), base_T_flange, raw);
+  // Per joint: the window a value may lie in, and the limits it is clamped onto.
+  double window_lower[kArmJoints], window_upper[kArmJoints], lower[kArmJoints], upper[kArmJoints];
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    const JointLimit& lim = robot.joints()[j].limit;
+    lower[j] = lim.lower;
+    upper[j] = lim.upper;
+    window_lower[j] = lim.lower - kLimitTolerance;
+    window_upper[j] = lim.upper + kLimitTolerance;
+  }
+  const std::size_t joint_count = robot.joint_count();
 
+  // Branches whose joint 0, 1 or 2 fits no value within its limits are left unfinished, unless
+  // one might have hidden another as its duplicate.
+  LeadingJointRanges usable;
+  std::copy(window_lower, window_lower + LeadingJointRanges::kJoints, usable.lower.begin());
+  std::copy(window_upper, window_upper + LeadingJointRanges::kJoints, usable.upper.begin());
+  AnalyticSolutions raw;
+  analytic_inverse(robot.analytic_model(), base_T_flange, usable, raw);
+  if (near_skipped(raw)) analytic_inverse(robot.analytic_model(), base_T_flange, raw);
+
+  double variants[kArmJoints][kMaxTurnVariants];
+  int variant_count[kArmJoints];
+  const ArmJoints* arm_variants_of = nullptr;  // the branch whose joints 0–2 `variants` holds
   ArmJoints distinct[AnalyticSolutions::kCapacity];
   int distinct_count = 0;
   int branches_out = 0;  // distinct branches with a solution within the limits
@@ -68,20 +111,28 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
     distinct[distinct_count++] = branch;
 
     // Values of each joint that are this branch's angle plus a whole number of turns and lie
-    // within the limits (Descartes #193: dropping them loses reachable configurations).
-    double variants[kArmJoints][kMaxTurnVariants];
-    int variant_count[kArmJoints];
+    // within the limits (Descartes #193: dropping them loses reachable configurations). The
+    // two wrist branches of an arm configuration come in a row and share joints 0–2.
+    const bool same_arm = arm_variants_of && same_bits(*arm_variants_of, branch, LeadingJointRanges::kJoints);
+    const std::size_t first_joint = same_arm ? LeadingJointRanges::kJoints : 0;
+    // The joints' lowest values first, as independent computations the processor overlaps.
+    double lowest[kArmJoints];
+    for (std::size_t j = first_joint; j < kArmJoints; ++j) lowest[j] = lowest_turn_from(branch[j], window_lower[j]);
     bool reachable = true;
-    for (std::size_t j = 0; j < kArmJoints && reachable; ++j) {
-      const JointLimit& lim = robot.joints()[j].limit;
-      double value =
-          branch[j] + kTwoPi * std::ceil((lim.lower - kLimitTolerance - branch[j]) / kTwoPi);
-      int n = 0;
-      for (; value <= lim.upper + kLimitTolerance && n < kMaxTurnVariants; value += kTwoPi) {
-        variants[j][n++] = std::clamp(value, lim.lower, lim.upper);
+    arm_variants_of = nullptr;
+    for (std::size_t j = first_joint; j < kArmJoints; ++j) {
+      if (j == LeadingJointRanges::kJoints) arm_variants_of = &branch;
+      double value = lowest[j];
+      if (!(value <= window_upper[j])) {
+        reachable = false;
+        break;
       }
+      int n = 0;
+      do {
+        variants[j][n++] = std::clamp(value, lower[j], upper[j]);
+        value += kTwoPi;
+      } while (n < kMaxTurnVariants && value <= window_upper[j]);
       variant_count[j] = n;
-      reachable = n > 0;
     }
     if (!reachable) continue;
     const auto branch_number = static_cast<std::uint16_t>(branches_out++);
@@ -94,7 +145,7 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
       }
       SolutionTurns& turns = out.turns[static_cast<std::size_t>(out.count)];
       Joints& q = out.q[static_cast<std::size_t>(out.count++)];
-      q = Joints(robot.joint_count());
+      q = Joints(joint_count);
       turns.branch = branch_number;
       for (std::size_t j = 0; j < kArmJoints; ++j) {
         q[j] = variants[j][index[j]];

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include "core/pose.hpp"
 #include "reference/ik_before.hpp"
@@ -76,11 +78,18 @@ TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
 
 TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
   auto now = std::make_unique<IkSolutions>(), before = std::make_unique<IkSolutions>();
-  for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
+  for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx"}) {
     const Robot& r = test::shipped(name);
     std::mt19937_64 rng(43);
     for (int n = 0; n < 50000; ++n) {
-      const Eigen::Isometry3d target = r.tcp_pose(test::random_joints(r, rng));
+      Joints q = test::random_joints(r, rng);
+      // Every other pose with joint 0, 1 or 2 at a limit, where solve_ik decides within
+      // rounding whether a branch fits, before its wrist is computed.
+      if (n % 2 == 1) {
+        const JointLimit& lim = r.joints()[static_cast<std::size_t>(n / 2 % 3)].limit;
+        q[static_cast<std::size_t>(n / 2 % 3)] = n / 6 % 2 ? lim.upper : lim.lower;
+      }
+      const Eigen::Isometry3d target = r.tcp_pose(q);
       solve_ik(r, target, *now);
       reference::solve_ik_before(r, target, *before);
       ASSERT_EQ(now->count, before->count) << name;
@@ -93,6 +102,75 @@ TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
       }
     }
   }
+}
+
+// Solving within ranges of joints 0–2 gives the full solve's branches whose joints 0–2 fit the
+// ranges, in order and bit for bit, and accounts for each other branch by a skipped entry that
+// agrees with it on the joints it has. Ranges drawn at random, half of them with a bound on
+// a value some branch takes, so that rounding decides.
+TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
+  OpwModel lateral;
+  lateral.geometry = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
+  lateral.sign = {1, -1, 1, -1, 1, 1};
+  lateral.offset = {0.2, -kPi / 2, 0.0, 0.1, 0.0, -0.3};
+  std::vector<OpwModel> models = {lateral};
+  for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx"})
+    models.push_back(std::get<OpwModel>(test::shipped(name).analytic_model()));
+  std::mt19937_64 rng(44);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), width(0.0, kTwoPi);
+  long kept = 0, skipped = 0;
+  for (const OpwModel& m : models) {
+    const AnalyticModel model(m);
+    for (int n = 0; n < 20000; ++n) {
+      ArmJoints q;
+      for (double& v : q) v = angle(rng);
+      const Eigen::Isometry3d pose = analytic_forward(model, q);
+      AnalyticSolutions full, within;
+      analytic_inverse(model, pose, full);
+      LeadingJointRanges ranges;
+      for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j) {
+        ranges.lower[j] = angle(rng);
+        if (n % 2 == 1 && full.count > 0)
+          ranges.lower[j] = full.q[static_cast<std::size_t>(n / 2 % full.count)][j];
+        ranges.upper[j] = ranges.lower[j] + width(rng);
+      }
+      analytic_inverse(model, pose, ranges, within);
+      int next = 0;  // the next of within's branches to be matched
+      for (int s = 0; s < full.count; ++s) {
+        const ArmJoints& branch = full.q[static_cast<std::size_t>(s)];
+        bool fits = true;
+        for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j)
+          fits = fits && lowest_turn_from(branch[j], ranges.lower[j]) <= ranges.upper[j];
+        if (fits) {
+          ASSERT_LT(next, within.count);
+          const ArmJoints& got = within.q[static_cast<std::size_t>(next++)];
+          for (std::size_t j = 0; j < kArmJoints; ++j) ASSERT_TRUE(same_bits(got[j], branch[j]));
+          continue;
+        }
+        bool accounted = false;
+        for (int u = 0; u < within.skipped_count && !accounted; ++u) {
+          const ArmJoints& entry = within.skipped[static_cast<std::size_t>(u)];
+          accounted = true;
+          for (std::size_t j = 0; j < kArmJoints; ++j)
+            accounted = accounted && (std::isnan(entry[j]) || same_bits(entry[j], branch[j]));
+        }
+        ASSERT_TRUE(accounted) << "branch " << s;
+      }
+      ASSERT_EQ(next, within.count);
+      for (int u = 0; u < within.skipped_count; ++u) {
+        const ArmJoints& entry = within.skipped[static_cast<std::size_t>(u)];
+        bool outside = false;
+        for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j)
+          outside = outside || (!std::isnan(entry[j]) && !(lowest_turn_from(entry[j], ranges.lower[j]) <= ranges.upper[j]));
+        ASSERT_TRUE(outside) << "skipped entry " << u;
+        for (std::size_t j = LeadingJointRanges::kJoints; j < kArmJoints; ++j) ASSERT_TRUE(std::isnan(entry[j]));
+      }
+      kept += within.count;
+      skipped += within.skipped_count;
+    }
+  }
+  EXPECT_GT(kept, 10000L);
+  EXPECT_GT(skipped, 10000L);
 }
 
 }  // namespace
