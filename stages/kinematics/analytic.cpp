@@ -46,7 +46,7 @@ void emit(const Model& m, const double (&theta)[kArmJoints], AnalyticSolutions& 
 }
 
 // As emit, for a branch whose joints 0–2 (finite) are known and θ4, θ5, θ6 are given.
-void emit_wrist(const OpwModel& m, const double (&arm_q)[3], double t4, double t5, double t6,
+void emit_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], double t4, double t5, double t6,
                 AnalyticSolutions& out) {
   const ArmJoints q = {arm_q[0], arm_q[1], arm_q[2], joint_value(m, 3, t4), joint_value(m, 4, t5),
                        joint_value(m, 5, t6)};
@@ -81,8 +81,9 @@ Eigen::Isometry3d forward(const OpwParameters& p, const double (&t)[kArmJoints])
 // Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3);
 // c1, s1 are cos θ1, sin θ1, shared by the two elbow branches of a shoulder branch.
 // arm_q holds the joint values of θ1, θ2, θ3, which both wrist branches share.
-void opw_wrist(const OpwModel& m, const double (&arm_q)[3], double c1, double s1, double t2, double t3,
-               const Eigen::Matrix3d& r, AnalyticSolutions& out) {
+void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], double c1, double s1,
+               double t2, double t3, const Eigen::Matrix3d& r, AnalyticSolutions& out) {
+  if (!(std::isfinite(arm_q[0]) && std::isfinite(arm_q[1]) && std::isfinite(arm_q[2]))) return;
   const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
   Eigen::Matrix3d r0c;
   r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
@@ -97,7 +98,6 @@ void opw_wrist(const OpwModel& m, const double (&arm_q)[3], double c1, double s1
   const double c5 = w(2, 2) / norm5, sn5 = s5 / norm5;
   const double t6 =
       std::atan2(-s4 * w(0, 0) + c4 * w(1, 0), c5 * (c4 * w(0, 0) + s4 * w(1, 0)) - sn5 * w(2, 0));
-  if (!(std::isfinite(arm_q[0]) && std::isfinite(arm_q[1]) && std::isfinite(arm_q[2]))) return;
   emit_wrist(m, arm_q, t4, t5, t6, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
   emit_wrist(m, arm_q, t4 + kPi, -t5, t6 + kPi, out);

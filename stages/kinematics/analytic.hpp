@@ -80,9 +80,12 @@ struct LeadingJointRanges {
 };
 
 /// q + 2πk for the least integer k that puts it at or above `lower` (up to rounding; callers
-/// compare its result with their bound, so both must use this one expression).
+/// compare its result with their bound, so both must use this one function).
 inline double lowest_turn_from(double q, double lower) noexcept {
   constexpr double kTurn = 2.0 * std::numbers::pi;
+  // Within a turn above `lower` the answer is q itself, bit for bit, without the division:
+  // lower − q < 0 then divides into (−1, 0) or to −0, whose ceiling −0 adds nothing to q.
+  if (q > lower && q - lower <= kTurn * (1.0 - 1e-12)) return q;
   return q + kTurn * std::ceil((lower - q) / kTurn);
 }
 

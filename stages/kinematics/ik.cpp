@@ -31,8 +31,9 @@ bool same_bits(const ArmJoints& a, const ArmJoints& b, std::size_t count) {
   return std::memcmp(a.data(), b.data(), count * sizeof(double)) == 0;
 }
 
-// Whether some branch of `raw` agrees with one it left unfinished on the joints computed for
-// that one: then the unfinished branch might have been a duplicate that hid it.
+// Whether some branch of `raw` agrees to kDuplicateTolerance with one it left unfinished, on
+// the joints computed for that one. A branch is reported unless an earlier one agrees with it
+// (even one outside the limits), so only then can leaving branches unfinished change the result.
 bool near_skipped(const AnalyticSolutions& raw) {
   for (int s = 0; s < raw.count; ++s) {
     for (int u = 0; u < raw.skipped_count; ++u) {
@@ -87,8 +88,8 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
   }
   const std::size_t joint_count = robot.joint_count();
 
-  // Branches whose joint 0, 1 or 2 fits no value within its limits are left unfinished, unless
-  // one might have hidden another as its duplicate.
+  // Branches whose joint 0, 1 or 2 fits no value within its limits are left unfinished; the
+  // rare pose where one might have hidden another as its duplicate is solved again in full.
   LeadingJointRanges usable;
   std::copy(window_lower, window_lower + LeadingJointRanges::kJoints, usable.lower.begin());
   std::copy(window_upper, window_upper + LeadingJointRanges::kJoints, usable.upper.begin());
