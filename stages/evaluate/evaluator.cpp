@@ -607,7 +607,8 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
   compute_vertex_costs(s);
   double path = 0;
   if (search == IkGraphSearch::wrapped) {
-    path = wrapped_search(s, s.path, 0);
+    path = shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, problem.weights()[Objective::joint_motion],
+                                         s.wrapped_workspace, s.path, problem.carriage_m_per_rad());
   } else {
     const PathCosts costs{s, problem.weights()};
     path = shortest_layered_path(
@@ -629,7 +630,7 @@ ObjectiveVector objective_lower_bounds(const Problem& problem, EvaluationWorkspa
   // finish_feasible adds it, is at least the forward pass's minimum.
   s.branch_cost.assign(s.wrapped.branch_begin(n), 0.0);
   bounds[Objective::joint_motion] =
-      shortest_wrapped_path(s.wrapped, s.branch_cost, 1.0, s.wrapped_workspace, s.path, 0, problem.carriage_m_per_rad());
+      shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, 1.0, s.wrapped_workspace, s.path, problem.carriage_m_per_rad());
   // Vertex terms are separable along a path: the least per layer, summed in waypoint order.
   for_each_objective_of<TermKind::vertex>([&](Objective k) { bounds[k] = 0; });
   for (std::size_t i = 1; i < n; ++i) {

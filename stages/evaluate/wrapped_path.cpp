@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cassert>
+#include <cstdint>
+#include <limits>
 
 namespace pipegrasp::evaluate {
 namespace {
@@ -43,11 +45,13 @@ struct Scan {
   std::array<double, kJoints + 1> rest{};  // Σ_{j ≥ k} nearest of the current source
   const Source* source = nullptr;
 
-  void descend(std::size_t k, std::size_t prefix, double partial) {
+  // Level k of the tree (joints 0 … k − 1 fixed); a template so that the levels unroll.
+  template <std::size_t k>
+  void descend(std::size_t prefix, double partial) {
     const TurnBranch& from = *source->branch;
     const int n = from.turns[k];
     const double* level = source->tree + source->level[k];
-    if (k + 1 == kJoints) {
+    if constexpr (k + 1 == kJoints) {
       for (int t = 0; t < n; ++t) {
         const std::size_t offset = prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t);
         const double reach = level[offset];
@@ -67,33 +71,33 @@ struct Scan {
           runner_up = std::min(runner_up, c);
         }
       }
-      return;
-    }
-    std::array<double, kTurns> bound, sum;
-    std::array<int, kTurns> order;
-    for (int t = 0; t < n; ++t) {
-      const double low = level[prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t)];
-      sum[static_cast<std::size_t>(t)] = partial + source->square(k, t, tv[k]);
-      bound[static_cast<std::size_t>(t)] =
-          low == kInfinity ? kInfinity : low + weight * ((sum[static_cast<std::size_t>(t)] + rest[k + 1]) * kSlack);
-      order[static_cast<std::size_t>(t)] = t;
-    }
-    for (int a = 1; a < n; ++a) {  // insertion sort of at most kTurns
-      for (int c = a; c > 0 && bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] <
-                                   bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c) - 1])];
-           --c) {
-        std::swap(order[static_cast<std::size_t>(c)], order[static_cast<std::size_t>(c) - 1]);
+    } else {
+      std::array<double, kTurns> bound, sum;
+      std::array<int, kTurns> order;
+      for (int t = 0; t < n; ++t) {
+        const double low = level[prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t)];
+        sum[static_cast<std::size_t>(t)] = partial + source->square(k, t, tv[k]);
+        bound[static_cast<std::size_t>(t)] =
+            low == kInfinity ? kInfinity : low + weight * ((sum[static_cast<std::size_t>(t)] + rest[k + 1]) * kSlack);
+        order[static_cast<std::size_t>(t)] = t;
       }
-    }
-    for (int o = 0; o < n; ++o) {
-      const int t = order[static_cast<std::size_t>(o)];
-      const double b = bound[static_cast<std::size_t>(t)];
-      if (b == kInfinity || b > best) {
-        runner_up = std::min(runner_up, b);
-        break;
+      for (int a = 1; a < n; ++a) {  // insertion sort of at most kTurns
+        for (int c = a; c > 0 && bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c)])] <
+                                     bound[static_cast<std::size_t>(order[static_cast<std::size_t>(c) - 1])];
+             --c) {
+          std::swap(order[static_cast<std::size_t>(c)], order[static_cast<std::size_t>(c) - 1]);
+        }
       }
-      tu[k] = t;
-      descend(k + 1, prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t), sum[static_cast<std::size_t>(t)]);
+      for (int o = 0; o < n; ++o) {
+        const int t = order[static_cast<std::size_t>(o)];
+        const double b = bound[static_cast<std::size_t>(t)];
+        if (b == kInfinity || b > best) {
+          runner_up = std::min(runner_up, b);
+          break;
+        }
+        tu[k] = t;
+        descend<k + 1>(prefix * static_cast<std::size_t>(n) + static_cast<std::size_t>(t), sum[static_cast<std::size_t>(t)]);
+      }
     }
   }
 };
@@ -144,10 +148,13 @@ void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace&
     std::size_t count = 1;
     for (std::size_t k = 0; k < kJoints; ++k) count *= static_cast<std::size_t>(branch.turns[k]);
     double* leaf = tree + s.level[kJoints - 1];
+    s.lowest = kInfinity;
     for (std::size_t o = 0; o < count; ++o) {
       leaf[o] = fails || o >= static_cast<std::size_t>(branch.count) ? kInfinity
                                                                      : ws.cost[static_cast<std::size_t>(s.first) + o];
+      s.lowest = std::min(s.lowest, leaf[o]);
     }
+    if (s.lowest == kInfinity) continue;  // no edge from it is ever scanned
     for (std::size_t k = kJoints - 1; k-- > 0;) {
       const auto n = static_cast<std::size_t>(branch.turns[k + 1]);
       const double* below = tree + s.level[k + 1];
@@ -159,9 +166,6 @@ void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace&
         here[p] = low;
       }
     }
-    double low = kInfinity;
-    for (std::size_t t = 0; t < static_cast<std::size_t>(branch.turns[0]); ++t) low = std::min(low, tree[s.level[0] + t]);
-    s.lowest = low;
   }
   for (Source& s : sources) s.tree = ws.subtree.data();
 }
@@ -190,6 +194,7 @@ void fill_squares(const WrappedGraph& graph, std::size_t i, int target, double c
   const TurnBranch& to = graph.branches(i)[static_cast<std::size_t>(target)];
   for (std::size_t b = begin; b < end; ++b) {
     Source& s = ws.sources[b];
+    if (s.lowest == kInfinity) continue;  // never scanned
     std::size_t size = 0;
     for (std::size_t j = 0; j < kJoints; ++j) {
       s.square_offset[j] = size;
@@ -267,32 +272,38 @@ void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinem
   branch_begin_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     branch_begin_[i] = branches_.size();
-    for (int v = layer_begin[i]; v < layer_begin[i + 1]; ++v) {
-      const kinematics::SolutionTurns& t = turns[static_cast<std::size_t>(v)];
-      if (v == layer_begin[i] || t.branch != turns[static_cast<std::size_t>(v) - 1].branch) {
-        assert(t.branch == branches_.size() - branch_begin_[i]);
-        TurnBranch branch;
-        branch.first = v - layer_begin[i];
-        branches_.push_back(branch);
-      }
-      TurnBranch& branch = branches_.back();
-      ++branch.count;
-      if (vertices[static_cast<std::size_t>(v)].size() > kJoints) branch.carriage_m = vertices[static_cast<std::size_t>(v)][kJoints];
-      for (std::size_t j = 0; j < kJoints; ++j) {
-        const int turn = t.turn[j];
-        if (turn >= branch.turns[j]) {
-          branch.turns[j] = turn + 1;
-          branch.value[j][static_cast<std::size_t>(turn)] = vertices[static_cast<std::size_t>(v)][j];
-        }
-      }
-    }
-    for (std::size_t b = branch_begin_[i]; b < branches_.size(); ++b) {
-      TurnBranch& branch = branches_[b];
+    for (int v = layer_begin[i]; v < layer_begin[i + 1];) {
+      const auto first = static_cast<std::size_t>(v);
+      assert(turns[first].branch == branches_.size() - branch_begin_[i]);
+      int end = v + 1;
+      while (end < layer_begin[i + 1] && turns[static_cast<std::size_t>(end)].branch == turns[first].branch) ++end;
+      TurnBranch branch;
+      branch.first = v - layer_begin[i];
+      branch.count = end - v;
+      v = end;
+      if (vertices[first].size() > kJoints) branch.carriage_m = vertices[first][kJoints];
+      // solve_ik lists a branch's variants as the product of its joints' values, the last joint
+      // fastest (a truncated branch: a prefix of that product), so joint j's value at turn t is
+      // first met at offset t·stride_j, where joint j has turn t.
       int stride = 1;
       for (std::size_t j = kJoints; j-- > 0;) {
         branch.stride[j] = stride;
-        stride *= branch.turns[j];
+        int t = 0;
+        do {
+          branch.value[j][static_cast<std::size_t>(t)] = vertices[first + static_cast<std::size_t>(t * stride)][j];
+          ++t;
+        } while (t * stride < branch.count && turns[first + static_cast<std::size_t>(t * stride)].turn[j] == t);
+        branch.turns[j] = t;
+        stride *= t;
       }
+#ifndef NDEBUG
+      for (int o = 0; o < branch.count; ++o) {
+        int offset = 0;
+        for (std::size_t j = 0; j < kJoints; ++j) offset += turns[first + static_cast<std::size_t>(o)].turn[j] * branch.stride[j];
+        assert(offset == o);
+      }
+#endif
+      branches_.push_back(branch);
     }
   }
   branch_begin_[n] = branches_.size();
@@ -335,14 +346,36 @@ std::size_t WrappedGraph::edge_index(std::size_t i, int u, int v) const noexcept
   return index;
 }
 
-double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
-                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer,
-                             double carriage_m_per_rad) {
+namespace {
+
+// The least cost of an edge from the sources (layer i − 1's branches) into local branch b of
+// layer i: least_motion's terms are at most every such edge's, so no edge into one of its
+// variants costs less.
+double lowest_edge_cost(const WrappedGraph& graph, std::span<const Source> sources,
+                        const WrappedPathWorkspace::BranchBounds& bounds, std::size_t i, std::size_t b, double weight) {
+  const std::size_t width = graph.branches(i).size();
+  const double* motion = bounds.least_motion.data() + bounds.motion_begin[i];
+  double low = kInfinity;
+  for (const Source& s : sources) {
+    if (s.lowest == kInfinity) continue;
+    low = std::min(low, s.lowest + weight * motion[static_cast<std::size_t>(s.local) * width + b]);
+  }
+  return low;
+}
+
+// shortest_wrapped_path's pass. With `bounds`, an edge into a variant of global branch g whose
+// cost is at or above bounds->useless_from[g] is taken for none (see prepare_bounds): the scan
+// starts with it as its best candidate, and a whole branch none of whose edges can be cheaper
+// is skipped.
+double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                    WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer, double carriage_m_per_rad,
+                    const WrappedPathWorkspace::BranchBounds* bounds) {
   assert(weight >= 0);
   const std::span<const int> layers = graph.layers();
   const std::size_t n = graph.layer_count();
   const auto total = static_cast<std::size_t>(layers[n]);
-  const bool incremental = first_layer > 0 && ws.cost.size() == total;
+  const bool incremental = first_layer > 0 && ws.cost.size() == total && !ws.costs_skipped;
+  ws.costs_skipped = bounds != nullptr;
   if (!incremental) {
     ws.cost.assign(total, kInfinity);
     ws.parent.assign(total, -1);
@@ -396,7 +429,9 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
         continue;
       }
       const double vertex = branch_cost[graph.branch_begin(i) + b];
-      if (graph.branch_state(i, static_cast<int>(b)) == CheckState::fails) {
+      const double useless_from = bounds ? bounds->useless_from[graph.branch_begin(i) + b] : kInfinity;
+      if (graph.branch_state(i, static_cast<int>(b)) == CheckState::fails ||
+          (bounds && !(lowest_edge_cost(graph, ws.sources, *bounds, i, b, weight) < useless_from))) {
         for (int o = 0; o < to.count; ++o) set(static_cast<std::size_t>(to_first + o), kInfinity, -1);
         continue;
       }
@@ -417,9 +452,12 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
       for (int o = 0; o < to.count; ++o) {
+        if (o > 0) {  // the next variant: the turns counted up, the last joint fastest (TurnBranch::stride)
+          std::size_t j = kJoints - 1;
+          while (++tv[j] == to.turns[j]) tv[j--] = 0;
+        }
         if (!ws.stale[static_cast<std::size_t>(to.first + o)]) continue;
-        for (std::size_t j = 0; j < kJoints; ++j) tv[j] = (o / to.stride[j]) % to.turns[j];
-        Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges};
+        Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges, useless_from};
         for (const auto& [group_bound, g] : ws.group_order) {
           if (group_bound == kInfinity || group_bound > scan.best) {
             scan.runner_up = std::min(scan.runner_up, group_bound);
@@ -455,7 +493,12 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
             if (s.lowest == kInfinity) continue;
             double rest = s.carriage_square;
             for (std::size_t j = kJoints; j-- > 0;) rest += s.nearest(j, tv[j]);
-            order[ordered++] = {s.lowest + weight * (rest * kSlack), &s};
+            const double bound = s.lowest + weight * (rest * kSlack);
+            if (bound > scan.best) {  // never scanned: scan.best only falls
+              scan.runner_up = std::min(scan.runner_up, bound);
+              continue;
+            }
+            order[ordered++] = {bound, &s};
           }
           std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(ordered),
                     [](const auto& a, const auto& c) { return a.first < c.first; });
@@ -469,7 +512,7 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
             for (std::size_t j = kJoints; j-- > 0;) {
               scan.rest[j] = scan.source->nearest(j, tv[j]) + scan.rest[j + 1];
             }
-            scan.descend(0, 0, 0.0);
+            scan.descend<0>(0, 0.0);
           }
         }
         const auto v = static_cast<std::size_t>(to_first + o);
@@ -498,6 +541,183 @@ double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> 
     v = ws.parent[static_cast<std::size_t>(v)];
   }
   return best;
+}
+
+// The least Σ_j (a_j − b_j)² over the turn variants of branches a and b, joint by joint, plus the
+// carriage's term: summed as Scan sums an edge's terms, from terms each at most that edge's, so
+// (rounding being monotone) at most the computed sum of every edge between the two branches.
+double least_motion(const TurnBranch& a, const TurnBranch& b, double carriage_m_per_rad) {
+  double sum = 0;
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const auto& u = a.value[j];
+    const auto& v = b.value[j];
+    const auto square = [&](std::size_t ta, std::size_t tb) { return (u[ta] - v[tb]) * (u[ta] - v[tb]); };
+    double low = kInfinity;
+    if (a.turns[j] == 1 && b.turns[j] == 1) {  // the common cases unrolled
+      low = square(0, 0);
+    } else if (a.turns[j] == 2 && b.turns[j] == 2) {
+      low = std::min(std::min(square(0, 0), square(0, 1)), std::min(square(1, 0), square(1, 1)));
+    } else {
+      for (int ta = 0; ta < a.turns[j]; ++ta) {
+        for (int tb = 0; tb < b.turns[j]; ++tb) low = std::min(low, square(static_cast<std::size_t>(ta), static_cast<std::size_t>(tb)));
+      }
+    }
+    sum += low;
+  }
+  const double d = (a.carriage_m - b.carriage_m) / carriage_m_per_rad;
+  return sum + d * d;
+}
+
+// One path of the graph and its cost as the forward pass computes it (an upper bound on the
+// cheapest): the branches the branch graph's cheapest path to the end visits from the best
+// first branch, and along them each joint's turns by the cheapest turn sequence of that joint
+// alone. kInfinity when that path is not in the graph (a truncated branch lacks the variant, or
+// an edge on it is known to fail).
+double path_along_branches(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                           double carriage_m_per_rad, WrappedPathWorkspace::BranchBounds& bounds) {
+  const std::size_t n = graph.layer_count();
+  auto& sequence = bounds.sequence;
+  sequence.resize(n);
+  std::size_t first = 0;
+  for (std::size_t b = 1; b < graph.branches(0).size(); ++b) {
+    if (bounds.to_go[b] < bounds.to_go[first]) first = b;
+  }
+  if (bounds.to_go[first] == kInfinity) return kInfinity;
+  sequence[0] = static_cast<int>(first);
+  for (std::size_t i = 1; i < n; ++i) {
+    sequence[i] = bounds.next[graph.branch_begin(i - 1) + static_cast<std::size_t>(sequence[i - 1])];
+  }
+  auto branch = [&](std::size_t i) -> const TurnBranch& { return graph.branches(i)[static_cast<std::size_t>(sequence[i])]; };
+  // Each joint's cheapest turns: a forward pass over at most kTurns values per layer, then back.
+  auto& from = bounds.turn_from;
+  from.resize(n);
+  auto& turns = bounds.turns;
+  turns.resize(n);
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    std::array<double, kTurns> cost{}, next{};
+    for (std::size_t i = 1; i < n; ++i) {
+      const TurnBranch &a = branch(i - 1), &b = branch(i);
+      for (int tb = 0; tb < b.turns[j]; ++tb) {
+        next[static_cast<std::size_t>(tb)] = kInfinity;
+        for (int ta = 0; ta < a.turns[j]; ++ta) {
+          const double d = a.value[j][static_cast<std::size_t>(ta)] - b.value[j][static_cast<std::size_t>(tb)];
+          const double c = cost[static_cast<std::size_t>(ta)] + d * d;
+          if (c < next[static_cast<std::size_t>(tb)]) {
+            next[static_cast<std::size_t>(tb)] = c;
+            from[i][j][static_cast<std::size_t>(tb)] = static_cast<std::int8_t>(ta);
+          }
+        }
+      }
+      cost = next;
+    }
+    int t = 0;
+    for (int tb = 1; tb < branch(n - 1).turns[j]; ++tb) {
+      if (cost[static_cast<std::size_t>(tb)] < cost[static_cast<std::size_t>(t)]) t = tb;
+    }
+    for (std::size_t i = n; i-- > 0;) {
+      turns[i][j] = t;
+      if (i > 0) t = from[i][j][static_cast<std::size_t>(t)];
+    }
+  }
+  // The path's cost as forward_pass adds it up.
+  double cost = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const TurnBranch& b = branch(i);
+    int offset = 0;
+    for (std::size_t j = 0; j < kJoints; ++j) offset += turns[i][j] * b.stride[j];
+    if (offset >= b.count) return kInfinity;
+    if (i == 0) continue;
+    const TurnBranch& a = branch(i - 1);
+    if (graph.has_failing_edge(i) &&
+        graph.edge_state(i, sequence[i - 1], sequence[i], turns[i - 1], turns[i]) == CheckState::fails) {
+      return kInfinity;
+    }
+    double sum = 0;
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      const double d = a.value[j][static_cast<std::size_t>(turns[i - 1][j])] - b.value[j][static_cast<std::size_t>(turns[i][j])];
+      sum += d * d;
+    }
+    const double d = (a.carriage_m - b.carriage_m) / carriage_m_per_rad;
+    cost = (cost + weight * (sum + d * d)) + branch_cost[graph.branch_begin(i) + static_cast<std::size_t>(sequence[i])];
+  }
+  return cost;
+}
+
+// Why skipping is exact. A path's cost is the forward pass's chain of rounded additions, the
+// cheapest path's cost F the least of them (rounding is monotone, so the pass's minimum per
+// vertex is the least over the paths to it). Every quantity below is a sum of nonnegative terms
+// (vertex costs are checked to be), so a computed one is within a factor (1 ± ε)^m of the exact
+// one, m the depth of its operations: at most 2n + 16 for a path of n layers. With
+// δ = (8n + 64)ε:
+// - to_go[g] is at most (1 + δ) times the exact cost of any way on from a variant of branch g
+//   (a shortest path over the branch graph whose edges cost w·least_motion: its terms are no
+//   more than those of any path, whatever turns it takes);
+// - U = (1 + δ)·(a path's computed cost) ≥ F, however that cost was summed;
+// - useless_from = U(1 + 4δ) − (vertex cost + to_go)(1 − δ), computed: an edge into the branch
+//   that costs c ≥ useless_from lies only on paths whose cost is at least
+//   (c + vertex cost + the exact way on)(1 − ε)^m > U ≥ F (expanding the roundings, the margin
+//   4δ covers those of U, of the subtraction and the path's; U > 0 is required for "> U").
+// Such a path is not a cheapest one, so no vertex of a cheapest path loses its cost or its
+// parent: the cost, the path and the tie-breaking are shortest_wrapped_path's.
+bool prepare_bounds(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                    double carriage_m_per_rad, WrappedPathWorkspace::BranchBounds& bounds) {
+  const std::size_t n = graph.layer_count();
+  if (n < 2) return false;
+  for (std::size_t g = graph.branch_begin(1); g < graph.branch_begin(n); ++g) {
+    if (!(branch_cost[g] >= 0)) return false;
+  }
+  bounds.motion_begin.resize(n);
+  bounds.least_motion.clear();
+  for (std::size_t i = 1; i < n; ++i) {
+    bounds.motion_begin[i] = bounds.least_motion.size();
+    for (const TurnBranch& a : graph.branches(i - 1)) {
+      for (const TurnBranch& b : graph.branches(i)) bounds.least_motion.push_back(least_motion(a, b, carriage_m_per_rad));
+    }
+  }
+  const std::size_t branches = graph.branch_begin(n);
+  bounds.to_go.assign(branches, kInfinity);
+  bounds.next.assign(branches, -1);
+  for (std::size_t b = 0; b < graph.branches(n - 1).size(); ++b) {
+    if (graph.branch_state(n - 1, static_cast<int>(b)) != CheckState::fails) bounds.to_go[graph.branch_begin(n - 1) + b] = 0;
+  }
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const std::size_t width = graph.branches(i + 1).size();
+    for (std::size_t a = 0; a < graph.branches(i).size(); ++a) {
+      if (graph.branch_state(i, static_cast<int>(a)) == CheckState::fails) continue;
+      double& to_go = bounds.to_go[graph.branch_begin(i) + a];
+      for (std::size_t b = 0; b < width; ++b) {
+        const std::size_t g = graph.branch_begin(i + 1) + b;
+        const double c = weight * bounds.least_motion[bounds.motion_begin[i + 1] + a * width + b] + (branch_cost[g] + bounds.to_go[g]);
+        if (c < to_go) {
+          to_go = c;
+          bounds.next[graph.branch_begin(i) + a] = static_cast<int>(b);
+        }
+      }
+    }
+  }
+  const double delta = static_cast<double>(8 * n + 64) * std::numeric_limits<double>::epsilon();
+  const double upper = path_along_branches(graph, branch_cost, weight, carriage_m_per_rad, bounds) * (1 + delta);
+  if (!(upper > 0 && upper < kInfinity)) return false;
+  bounds.useless_from.assign(branches, kInfinity);
+  for (std::size_t g = graph.branch_begin(1); g < branches; ++g) {
+    bounds.useless_from[g] = upper * (1 + 4 * delta) - (branch_cost[g] + bounds.to_go[g]) * (1 - delta);
+  }
+  return true;
+}
+
+}  // namespace
+
+double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                             WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer,
+                             double carriage_m_per_rad) {
+  return wrapped_pass(graph, branch_cost, weight, ws, path, first_layer, carriage_m_per_rad, nullptr);
+}
+
+double shortest_wrapped_path_bounded(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                                     WrappedPathWorkspace& ws, std::span<int> path, double carriage_m_per_rad) {
+  assert(weight >= 0);
+  const bool bounded = prepare_bounds(graph, branch_cost, weight, carriage_m_per_rad, ws.bounds);
+  return wrapped_pass(graph, branch_cost, weight, ws, path, 0, carriage_m_per_rad, bounded ? &ws.bounds : nullptr);
 }
 
 }  // namespace pipegrasp::evaluate

@@ -19,6 +19,11 @@
 //   candidate so far, and a bound never exceeds the computed cost of any edge below it (see
 //   wrapped_path.cpp). On the UR10e's Pipe1 (8 branches of 32 variants per waypoint) it costs
 //   about 1,100 instructions per target vertex, against 256 edges for the dense pass.
+// - shortest_wrapped_path_bounded, for a single search (the lower bound), first solves the
+//   branch graph (≤ 8 branches a layer, an edge the least motion over the two branches' turns)
+//   backwards and takes one path along it as an upper bound, then leaves out every vertex no
+//   cheapest path can reach: on that Pipe1 about 40 of 256 vertices a layer are searched, and
+//   the lower bound costs about a third of what the search over all of them did.
 // WrappedGraph keeps the checks a lazy search (layered_path.hpp's lazy_search) makes with
 // LazyGraph's interface, so count_cut_layers and lazy_search take either.
 
@@ -218,6 +223,21 @@ struct WrappedPathWorkspace {
   std::vector<std::pair<double, std::size_t>> group_order;  ///< (bound, group) for one target branch
   std::vector<std::uint8_t> group_filled;                   ///< squares filled for the target branch
   std::vector<double> group_bound;  ///< once filled: the least cost of an edge from the group into the target branch
+  /// shortest_wrapped_path_bounded's bounds on the branch graph (a layer's analytic branches).
+  struct BranchBounds {
+    std::vector<double> least_motion;      ///< per layer pair (a, b) row-major: least edge term between the branches
+    std::vector<std::size_t> motion_begin;  ///< per layer i ≥ 1: its pairs' first index
+    std::vector<double> to_go;              ///< per global branch: the cheapest way on over the branch graph
+    std::vector<int> next;                  ///< per global branch: the local branch that way goes to
+    std::vector<double> useless_from;       ///< per global branch: an edge into it this dear is on no cheapest path
+    std::vector<int> sequence;              ///< the upper bound's path: its local branch per layer
+    std::vector<std::array<int, kinematics::kArmJoints>> turns;  ///< and its turns per layer
+    std::vector<std::array<std::array<std::int8_t, kinematics::kMaxTurnVariants>, kinematics::kArmJoints>> turn_from;
+  };
+  BranchBounds bounds;
+  /// Whether the last pass skipped vertices (shortest_wrapped_path_bounded): a later pass
+  /// starts from layer 1 whatever first_layer it is given.
+  bool costs_skipped = false;
 };
 
 /// The cheapest path of `graph` through vertices and edges not known to fail, with vertex cost
@@ -234,5 +254,15 @@ struct WrappedPathWorkspace {
 double shortest_wrapped_path(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
                              WrappedPathWorkspace& ws, std::span<int> path, std::size_t first_layer = 0,
                              double carriage_m_per_rad = 1.0);
+
+/// shortest_wrapped_path(…, first_layer = 0, …)'s result (cost, path, ties), faster when the
+/// layers hold many turn variants: the cheapest path over the branch graph (a layer's analytic
+/// branches, an edge the least motion over their variants) bounds from below what any vertex
+/// can still add, a path along it bounds the optimum from above, and a vertex whose every edge in
+/// is too dear for a cheapest path is skipped (its cost left at kInfinity; see wrapped_path.cpp
+/// for why that is exact). For a single search: `ws`'s costs do not serve a later
+/// shortest_wrapped_path from a later layer (it starts from the first).
+double shortest_wrapped_path_bounded(const WrappedGraph& graph, std::span<const double> branch_cost, double weight,
+                                     WrappedPathWorkspace& ws, std::span<int> path, double carriage_m_per_rad = 1.0);
 
 }  // namespace pipegrasp::evaluate

@@ -98,7 +98,7 @@ double dense(const RandomGraph& g, const WrappedGraph& graph, double weight, std
 TEST(WrappedPath, EqualsTheDensePassOverEveryVariant) {
   std::mt19937_64 random(20);
   std::uniform_real_distribution<double> chance(0.0, 1.0);
-  int ties = 0, without_path = 0;
+  int ties = 0, without_path = 0, skipping = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     const bool coarse = trial % 2 == 0;
     RandomGraph g(random, coarse, trial % 7 == 3);
@@ -122,11 +122,23 @@ TEST(WrappedPath, EqualsTheDensePassOverEveryVariant) {
     WrappedPathWorkspace ws;
     const double cost = shortest_wrapped_path(graph, g.branch_cost, weight, ws, path);
     ASSERT_EQ(std::bit_cast<std::uint64_t>(cost), std::bit_cast<std::uint64_t>(reference)) << "trial " << trial;
+    // The bounded search, which skips the vertices no cheapest path can pass.
+    WrappedPathWorkspace bounded_ws;
+    std::vector<int> bounded_path(g.layers(), -1);
+    const double bounded = shortest_wrapped_path_bounded(graph, g.branch_cost, weight, bounded_ws, bounded_path);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(bounded), std::bit_cast<std::uint64_t>(reference)) << "trial " << trial;
     if (cost == kInfinity) {
       ++without_path;
       continue;
     }
     ASSERT_EQ(path, reference_path) << "trial " << trial;
+    ASSERT_EQ(bounded_path, reference_path) << "trial " << trial;
+    for (std::size_t v = 0; v < ws.cost.size(); ++v) {
+      if (ws.cost[v] != kInfinity && bounded_ws.cost[v] == kInfinity) {
+        ++skipping;
+        break;
+      }
+    }
     // Ties: another last vertex of the same cost.
     for (int v = 0; v < graph.width(g.layers() - 1); ++v) {
       if (v != path.back() && ws.cost[static_cast<std::size_t>(g.begin[g.layers() - 1] + v)] == cost) {
@@ -136,6 +148,7 @@ TEST(WrappedPath, EqualsTheDensePassOverEveryVariant) {
     }
   }
   EXPECT_GT(ties, 50);  // the coarse graphs do test the tie-breaking
+  EXPECT_GT(skipping, 300);  // the bounded search did skip vertices
   EXPECT_GT(without_path, 10);
   EXPECT_LT(without_path, 1000);
 }
@@ -183,8 +196,9 @@ TEST(WrappedPath, LazySearchFromTheChangedLayerEqualsTheDenseLazySearch) {
     WrappedPathWorkspace ws;
     std::vector<int> path(g.layers(), -1);
     int searches = 0;
+    // Every other trial starts with the bounded search: its skipped costs must not be reused.
     auto search = [&](std::span<int> p, std::size_t first_layer) {
-      ++searches;
+      if (++searches == 1 && trial % 2 == 1) return shortest_wrapped_path_bounded(graph, g.branch_cost, weight, ws, p);
       return shortest_wrapped_path(graph, g.branch_cost, weight, ws, p, first_layer);
     };
     int vertex_checks = 0, edge_checks = 0;
