@@ -619,7 +619,7 @@ double path_along_branches(const WrappedGraph& graph, std::span<const double> br
       if (i > 0) t = from[i][j][static_cast<std::size_t>(t)];
     }
   }
-  // The path's cost as forward_pass adds it up.
+  // The path's cost as wrapped_pass adds it up.
   double cost = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const TurnBranch& b = branch(i);

@@ -23,7 +23,7 @@
 //   branch graph (≤ 8 branches a layer, an edge the least motion over the two branches' turns)
 //   backwards and takes one path along it as an upper bound, then leaves out every vertex no
 //   cheapest path can reach: on that Pipe1 about 40 of 256 vertices a layer are searched, and
-//   the lower bound costs about a third of what the search over all of them did.
+//   the lower bound takes about a quarter of the time the search over all of them took.
 // WrappedGraph keeps the checks a lazy search (layered_path.hpp's lazy_search) makes with
 // LazyGraph's interface, so count_cut_layers and lazy_search take either.
 
