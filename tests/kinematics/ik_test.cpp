@@ -127,13 +127,19 @@ TEST_P(IkTest, WristSingularity) {
   }
 }
 
+// The elbow angle at which the arm is stretched: θ3 + ψ3 = 0 (OPW) or θ3 = 0 (UR).
+double stretched_elbow(const AnalyticModel& m) {
+  const OpwModel* opw = std::get_if<OpwModel>(&m);
+  return opw ? -std::atan2(opw->geometry.a2, opw->geometry.c3) : 0.0;
+}
+
 TEST_P(IkTest, ElbowSingularityAndReachBoundary) {
   const Robot& r = robot();
   const AnalyticModel& m = r.analytic_model();
   // Stretched arm: θ3 + ψ3 = 0 (OPW) or θ3 = 0 (UR). Checked before joint limits, on the
   // analytic model itself, because the shipped limits exclude the stretched arm for some robots.
   const OpwModel* opw = std::get_if<OpwModel>(&m);
-  const double stretched = opw ? -std::atan2(opw->geometry.a2, opw->geometry.c3) : 0.0;
+  const double stretched = stretched_elbow(m);
   std::mt19937_64 rng(23);
   for (const double delta : {0.0, 1e-9, -1e-9, 1e-7}) {
     for (int n = 0; n < 200; ++n) {
@@ -267,7 +273,7 @@ TEST_P(IkTest, ReachShortfallIsHowFarTheArmFallsShort) {
   const Robot& r = robot();
   const AnalyticModel& m = r.analytic_model();
   const OpwModel* opw = std::get_if<OpwModel>(&m);
-  const double stretched = opw ? -std::atan2(opw->geometry.a2, opw->geometry.c3) : 0.0;
+  const double stretched = stretched_elbow(m);
   std::mt19937_64 rng(27);
   int pushed = 0;
   for (int n = 0; n < 100; ++n) {
