@@ -89,6 +89,7 @@ struct EvaluationWorkspace::State {
   collision::CollisionWorkspace approach_collision;  // never carries the pipe (approach.hpp)
   fea::DeformationWorkspace fea;
   kinematics::IkSolutions ik;
+  kinematics::IkBranches ik_branches;
   std::vector<Eigen::Isometry3d> tcp;              // T_e,i
   std::vector<Eigen::Vector3d> direction;          // u_i (zero: no translation)
   // The IK graph: layer i holds waypoint i's IK solutions, vertices[layer_begin[i] + v].
@@ -96,6 +97,8 @@ struct EvaluationWorkspace::State {
   std::vector<kinematics::SolutionTurns> vertex_turns;  // which turn variant of which branch
   std::vector<int> layer_begin;
   WrappedGraph wrapped;                            // its branches, and the checks made on it
+  std::vector<TurnBranch> new_branches;            // the next graph's branches, while built
+  std::vector<std::size_t> new_branch_begin;       // and where each layer's begin
   std::vector<double> branch_cost;                 // per branch: Σ w_k · vertex term k
   std::vector<double> vertex_cost;                 // per vertex: its branch's (dense search)
   LazyGraph graph;                                 // the checks of the dense search
@@ -437,19 +440,36 @@ int solve_all_ik(State& s, bool stop_at_unreachable = false) {
 // The weighted vertex cost of every branch (0 in the first layer, where the motion has not
 // begun), at its first turn variant: the variants are one pose, so one Jacobian serves them all.
 // Then every vertex's, its branch's.
-void compute_vertex_costs(State& s) {
+void compute_branch_costs(State& s) {
   const ObjectiveVector& w = s.problem->weights();
   const std::size_t n = s.problem->waypoint_count();
+  const std::size_t joint_count = s.problem->robot().joint_count();
   s.branch_cost.resize(s.wrapped.branch_begin(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::span<const TurnBranch> branches = s.wrapped.branches(i);
+    for (std::size_t b = 0; b < branches.size(); ++b) {
+      double cost = 0.0;
+      if (i > 0) {
+        // The first variant, as solve_ik lists it: every joint at its lowest turn.
+        kinematics::Joints q(joint_count);
+        for (std::size_t j = 0; j < kinematics::kArmJoints; ++j) q[j] = branches[b].value[j][0];
+        if (joint_count > kinematics::kArmJoints) q[kinematics::kArmJoints] = branches[b].carriage_m;
+        cost = vertex_cost(w, vertex_terms_at(s, q, s.direction[i]));
+      }
+      s.branch_cost[s.wrapped.branch_begin(i) + b] = cost;
+    }
+  }
+}
+
+void compute_vertex_costs(State& s) {
+  compute_branch_costs(s);
+  const std::size_t n = s.problem->waypoint_count();
   s.vertex_cost.resize(s.vertices.size());
   for (std::size_t i = 0; i < n; ++i) {
     const std::span<const TurnBranch> branches = s.wrapped.branches(i);
     for (std::size_t b = 0; b < branches.size(); ++b) {
-      const int first = s.layer_begin[i] + branches[b].first;
-      const double cost =
-          i == 0 ? 0.0 : vertex_cost(w, vertex_terms_at(s, s.vertices[static_cast<std::size_t>(first)], s.direction[i]));
-      s.branch_cost[s.wrapped.branch_begin(i) + b] = cost;
-      std::fill_n(s.vertex_cost.begin() + first, branches[b].count, cost);
+      std::fill_n(s.vertex_cost.begin() + s.layer_begin[i] + branches[b].first, branches[b].count,
+                  s.branch_cost[s.wrapped.branch_begin(i) + b]);
     }
   }
 }
@@ -597,12 +617,101 @@ bool solve_ik_graph_for_bound(State& s, const frame::GridGrasp& g) {
   return solve_all_ik(s, true) == 0;
 }
 
+// Appends the branches of solve_ik_branches(…, carriage_m) at waypoint i to the graph being
+// built (s.new_branches), with one SolutionTurns per variant in solve_ik's order: the graph
+// WrappedGraph::reset would find in solve_ik's list. False when solve_ik would have truncated it.
+bool append_branches(State& s, std::size_t i, double carriage_m) {
+  const Problem& p = *s.problem;
+  kinematics::solve_ik_branches(p.robot(), s.tcp[i], s.ik_branches, carriage_m);
+  if (s.ik_branches.truncated) return false;
+  for (int b = 0; b < s.ik_branches.count; ++b) {
+    const kinematics::IkBranch& from = s.ik_branches.branch[static_cast<std::size_t>(b)];
+    TurnBranch& to = s.new_branches.emplace_back();
+    kinematics::SolutionTurns turns;
+    turns.branch = static_cast<std::uint16_t>(s.new_branches.size() - 1 - s.new_branch_begin[i]);
+    to.first = static_cast<int>(s.vertex_turns.size()) - s.layer_begin[i];
+    to.count = from.count;
+    to.carriage_m = s.ik_branches.on_rail ? carriage_m : 0.0;
+    int stride = 1;
+    for (std::size_t j = kinematics::kArmJoints; j-- > 0;) {
+      to.turns[j] = from.turns[j];
+      to.stride[j] = stride;
+      stride *= from.turns[j];
+      std::copy_n(from.value[j].begin(), from.turns[j], to.value[j].begin());
+    }
+    for (int k = 0; k < from.count; ++k) {
+      s.vertex_turns.push_back(turns);
+      std::size_t j = kinematics::kArmJoints - 1;
+      while (++turns.turn[j] == from.turns[j] && j > 0) turns.turn[j--] = 0;
+    }
+  }
+  return true;
+}
+
+enum class BranchGraph { built, unreachable, truncated };
+
+// solve_ik_graph_for_bound's graph for the wrapped search, built from the IK's branches without
+// writing out their turn variants' values (on the UR10e 256 per waypoint, most of what the bound
+// spent). s.vertices stays empty: the graph's vertices are known by their turns alone.
+BranchGraph solve_branch_graph_for_bound(State& s, const frame::GridGrasp& g) {
+  const Problem& p = *s.problem;
+  if (!p.gripper_fits(g.section)) return BranchGraph::unreachable;
+  fill_poses(s, g, nullptr);
+  const std::size_t n = p.waypoint_count();
+  s.vertices.clear();
+  s.vertex_turns.clear();
+  s.new_branches.clear();
+  s.new_branch_begin.assign(n + 1, 0);
+  const kinematics::Robot& robot = p.robot();
+  auto solve = [&](std::size_t i) {
+    s.layer_begin[i] = static_cast<int>(s.vertex_turns.size());
+    s.new_branch_begin[i] = s.new_branches.size();
+    if (p.carriage_positions().empty()) return append_branches(s, i, 0.0);
+    const Eigen::Vector3d& tcp = s.tcp[i].translation();
+    for (const double carriage_m : p.carriage_positions()) {
+      if ((tcp - robot.joint0_origin(carriage_m)).norm() > robot.reach_bound_m()) continue;
+      if (!append_branches(s, i, carriage_m)) return false;
+    }
+    return true;
+  };
+  // The waypoint that failed last first, as solve_ik_graph_for_bound does.
+  if (!solve(s.last_unreachable)) return BranchGraph::truncated;
+  if (s.vertex_turns.empty()) return BranchGraph::unreachable;
+  s.vertex_turns.clear();
+  s.new_branches.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!solve(i)) return BranchGraph::truncated;
+    if (s.layer_begin[i] == static_cast<int>(s.vertex_turns.size())) {
+      s.status[i] = WaypointStatus::unreachable;
+      s.last_unreachable = i;
+      return BranchGraph::unreachable;
+    }
+  }
+  s.layer_begin[n] = static_cast<int>(s.vertex_turns.size());
+  s.new_branch_begin[n] = s.new_branches.size();
+  s.wrapped.reset(std::span<const int>(s.layer_begin.data(), n + 1), s.vertex_turns, s.new_branches, s.new_branch_begin);
+  return BranchGraph::built;
+}
+
 }  // namespace
 
 double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const frame::GridGrasp& g,
                    IkGraphSearch search) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
+  if (search == IkGraphSearch::wrapped) {
+    switch (solve_branch_graph_for_bound(s, g)) {
+      case BranchGraph::unreachable:
+        return GraspScore::kInfinityCost;
+      case BranchGraph::built:
+        compute_branch_costs(s);
+        return shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, problem.weights()[Objective::joint_motion],
+                                             s.wrapped_workspace, s.path, problem.carriage_m_per_rad()) +
+               position_cost_of(s, g);
+      case BranchGraph::truncated:
+        break;  // solved again below, every solution written out
+    }
+  }
   if (!solve_ik_graph_for_bound(s, g)) return GraspScore::kInfinityCost;
   compute_vertex_costs(s);
   double path = 0;

@@ -148,13 +148,20 @@ void build_trees(const WrappedGraph& graph, std::size_t i, WrappedPathWorkspace&
     std::size_t count = 1;
     for (std::size_t k = 0; k < kJoints; ++k) count *= static_cast<std::size_t>(branch.turns[k]);
     double* leaf = tree + s.level[kJoints - 1];
-    s.lowest = kInfinity;
-    for (std::size_t o = 0; o < count; ++o) {
-      leaf[o] = fails || o >= static_cast<std::size_t>(branch.count) ? kInfinity
-                                                                     : ws.cost[static_cast<std::size_t>(s.first) + o];
-      s.lowest = std::min(s.lowest, leaf[o]);
+    double lowest = kInfinity;  // kept out of memory: `leaf` might alias s.lowest
+    if (fails) {
+      std::fill_n(leaf, count, kInfinity);
+    } else {
+      const double* cost = ws.cost.data() + s.first;
+      const auto present = static_cast<std::size_t>(branch.count);
+      for (std::size_t o = 0; o < present; ++o) {
+        leaf[o] = cost[o];
+        lowest = std::min(lowest, cost[o]);
+      }
+      std::fill(leaf + present, leaf + count, kInfinity);
     }
-    if (s.lowest == kInfinity) continue;  // no edge from it is ever scanned
+    s.lowest = lowest;
+    if (lowest == kInfinity) continue;  // no edge from it is ever scanned
     for (std::size_t k = kJoints - 1; k-- > 0;) {
       const auto n = static_cast<std::size_t>(branch.turns[k + 1]);
       const double* below = tree + s.level[k + 1];
@@ -259,12 +266,18 @@ double* detail::PairSquares::make(std::size_t pair, std::size_t size) {
   return block;
 }
 
+namespace {
+// Unique over every graph of the process, so that a workspace never takes another graph's
+// blocks for this one's.
+std::uint64_t next_generation() {
+  static std::atomic<std::uint64_t> last_generation{0};
+  return last_generation.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+}  // namespace
+
 void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinematics::Joints> vertices,
                          std::span<const kinematics::SolutionTurns> turns) {
-  // Unique over every graph of the process, so that a workspace never takes another graph's
-  // blocks for this one's.
-  static std::atomic<std::uint64_t> last_generation{0};
-  generation_ = last_generation.fetch_add(1, std::memory_order_relaxed) + 1;
+  generation_ = next_generation();
   layers_ = layer_begin;
   turns_ = turns;
   const std::size_t n = layer_begin.size() - 1;
@@ -307,6 +320,22 @@ void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinem
     }
   }
   branch_begin_[n] = branches_.size();
+  clear_checks();
+}
+
+void WrappedGraph::reset(std::span<const int> layer_begin, std::span<const kinematics::SolutionTurns> turns,
+                         std::vector<TurnBranch>& branches, std::vector<std::size_t>& branch_begin) {
+  generation_ = next_generation();
+  layers_ = layer_begin;
+  turns_ = turns;
+  branches_.swap(branches);
+  branch_begin_.swap(branch_begin);
+  assert(branch_begin_.size() == layer_begin.size());
+  clear_checks();
+}
+
+void WrappedGraph::clear_checks() {
+  const std::size_t n = layers_.size() - 1;
   branch_state_.assign(branches_.size(), CheckState::unknown);
 
   for (const std::size_t index : checked_) edge_[index] = CheckState::unknown;
@@ -363,6 +392,69 @@ double lowest_edge_cost(const WrappedGraph& graph, std::span<const Source> sourc
   return low;
 }
 
+// The group's bound for any variant of the target branch `to` (its squares filled): each
+// joint's term at its least over the target's turns.
+double group_bound_of(const WrappedPathWorkspace& ws, const WrappedPathWorkspace::CarriageGroup& group,
+                      const TurnBranch& to, double weight) {
+  double low = kInfinity;
+  for (std::size_t k = group.begin; k < group.end; ++k) {
+    const Source& s = ws.sources[k];
+    if (s.lowest == kInfinity) continue;
+    double rest = s.carriage_square;
+    for (std::size_t j = kJoints; j-- > 0;) {
+      double least = s.nearest(j, 0);
+      for (int tb = 1; tb < to.turns[j]; ++tb) least = std::min(least, s.nearest(j, tb));
+      rest += least;
+    }
+    low = std::min(low, s.lowest + weight * (rest * kSlack));
+  }
+  return low;
+}
+
+// A bound per variant of a target branch, separable by joint, from every source that can matter
+// to it: with L the least source cost, C the least carriage term and M_j[t] the least over the
+// sources of nearest(j, t), each edge into the variant with turns tv costs at least
+// fl(L + fl(w·B)), B = fl(C + Σ_j M_j[tv_j])·kSlack: each term is at most the edge's (the
+// argument above Scan), summed in another order, which kSlack covers. The sources that can
+// matter are those of the carriage groups whose bound lies at or below `threshold`: every edge
+// from another group costs more than the threshold.
+void screen_variants(const WrappedGraph& graph, std::size_t i, int target, double threshold, double weight,
+                     double carriage_m_per_rad, WrappedPathWorkspace& ws) {
+  auto& screen = ws.screen;
+  screen.least_cost = kInfinity;
+  screen.least_carriage = kInfinity;
+  const TurnBranch& to = graph.branches(i)[static_cast<std::size_t>(target)];
+  for (std::size_t j = 0; j < kJoints; ++j) screen.least_square[j].fill(kInfinity);
+  for (const auto& [group_bound, g] : ws.group_order) {
+    if (group_bound == kInfinity || group_bound > threshold) break;
+    const auto& group = ws.groups[g];
+    if (!ws.group_filled[g]) {
+      ws.group_filled[g] = 1;
+      fill_squares(graph, i, target, carriage_m_per_rad, ws, group.begin, group.end);
+      ws.group_bound[g] = group_bound_of(ws, group, to, weight);
+    }
+    for (std::size_t k = group.begin; k < group.end; ++k) {
+      const Source& s = ws.sources[k];
+      if (s.lowest == kInfinity) continue;
+      screen.least_cost = std::min(screen.least_cost, s.lowest);
+      screen.least_carriage = std::min(screen.least_carriage, s.carriage_square);
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        for (int t = 0; t < to.turns[j]; ++t) {
+          double& least = screen.least_square[j][static_cast<std::size_t>(t)];
+          least = std::min(least, s.nearest(j, t));
+        }
+      }
+    }
+  }
+}
+
+double variant_bound(const WrappedPathWorkspace::VariantScreen& screen, const Turns& tv, double weight) {
+  if (screen.least_cost == kInfinity) return kInfinity;
+  double rest = screen.least_carriage;
+  for (std::size_t j = kJoints; j-- > 0;) rest += screen.least_square[j][static_cast<std::size_t>(tv[j])];
+  return screen.least_cost + weight * (rest * kSlack);
+}
+
 // shortest_wrapped_path's pass. With `bounds`, an edge into a variant of global branch g whose
 // cost is at or above bounds->useless_from[g] is taken for none (see prepare_bounds): the scan
 // starts with it as its best candidate, and a whole branch none of whose edges can be cheaper
@@ -382,14 +474,18 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
     std::fill(ws.cost.begin(), ws.cost.begin() + layers[1], 0.0);
     first_layer = 1;
   }
-  ws.changed.assign(total, 0);
+  // What a later incremental pass reads; a bounded pass's costs are never reused.
+  const bool keep_for_increments = bounds == nullptr;
+  if (keep_for_increments) {
+    ws.changed.assign(total, 0);
+    ws.runner_up.resize(total);
+  }
   ws.pair_squares.bind(graph);
-  ws.runner_up.resize(total);
   for (std::size_t i = first_layer; i < n; ++i) {
     const bool check_edges = graph.has_failing_edge(i);
     const int begin = layers[i];
     auto set = [&](std::size_t v, double cost, int parent) {
-      ws.changed[v] = ws.cost[v] != cost;
+      if (keep_for_increments) ws.changed[v] = ws.cost[v] != cost;
       ws.cost[v] = cost;
       ws.parent[v] = parent;
     };
@@ -448,6 +544,8 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
         std::sort(ws.group_order.begin(), ws.group_order.end(),
                   [](const auto& a, const auto& c) { return a.first < c.first || (a.first == c.first && a.second < c.second); });
       }
+      const bool screened = bounds != nullptr;
+      if (screened) screen_variants(graph, i, static_cast<int>(b), useless_from, weight, carriage_m_per_rad, ws);
       Turns tv{};
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
@@ -457,6 +555,10 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
           while (++tv[j] == to.turns[j]) tv[j--] = 0;
         }
         if (!ws.stale[static_cast<std::size_t>(to.first + o)]) continue;
+        if (screened && variant_bound(ws.screen, tv, weight) > useless_from) {
+          set(static_cast<std::size_t>(to_first + o), kInfinity, -1);
+          continue;
+        }
         Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges, useless_from};
         for (const auto& [group_bound, g] : ws.group_order) {
           if (group_bound == kInfinity || group_bound > scan.best) {
@@ -467,21 +569,7 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
           if (!ws.group_filled[g]) {
             ws.group_filled[g] = 1;
             fill_squares(graph, i, static_cast<int>(b), carriage_m_per_rad, ws, group.begin, group.end);
-            // The group's bound for any target variant: each joint's term at its least over
-            // the target's turns.
-            double low = kInfinity;
-            for (std::size_t k = group.begin; k < group.end; ++k) {
-              const Source& s = ws.sources[k];
-              if (s.lowest == kInfinity) continue;
-              double rest = s.carriage_square;
-              for (std::size_t j = kJoints; j-- > 0;) {
-                double least = s.nearest(j, 0);
-                for (int tb = 1; tb < to.turns[j]; ++tb) least = std::min(least, s.nearest(j, tb));
-                rest += least;
-              }
-              low = std::min(low, s.lowest + weight * (rest * kSlack));
-            }
-            ws.group_bound[g] = low;
+            ws.group_bound[g] = group_bound_of(ws, group, to, weight);
           }
           if (ws.group_bound[g] > scan.best) {
             scan.runner_up = std::min(scan.runner_up, ws.group_bound[g]);
@@ -516,7 +604,7 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
           }
         }
         const auto v = static_cast<std::size_t>(to_first + o);
-        ws.runner_up[v] = scan.runner_up;
+        if (keep_for_increments) ws.runner_up[v] = scan.runner_up;
         if (scan.best_parent >= 0) {
           set(v, scan.best + vertex, scan.best_parent);
         } else {

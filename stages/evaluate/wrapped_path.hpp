@@ -62,6 +62,12 @@ class WrappedGraph {
   /// stay valid while the graph is used.
   void reset(std::span<const int> layer_begin, std::span<const kinematics::Joints> vertices,
              std::span<const kinematics::SolutionTurns> turns);
+  /// The same graph given by its branches instead of its vertices' values: layer i's are
+  /// branches[branch_begin[i] … branch_begin[i + 1]), laid out as reset() finds them. Takes
+  /// `branches` and `branch_begin` by swapping them with its own storage (so neither side
+  /// allocates once warm); the caller's vectors come back holding unspecified values.
+  void reset(std::span<const int> layer_begin, std::span<const kinematics::SolutionTurns> turns,
+             std::vector<TurnBranch>& branches, std::vector<std::size_t>& branch_begin);
 
   std::span<const int> layers() const noexcept { return layers_; }
   std::size_t layer_count() const noexcept { return layers_.size() - 1; }
@@ -140,6 +146,8 @@ class WrappedGraph {
     return branch_begin_[i] + turns_[k].branch;
   }
   std::size_t edge_index(std::size_t i, int u, int v) const noexcept;
+  // What both resets do once the branches are known: nothing checked, the pair layouts.
+  void clear_checks();
 
   std::span<const int> layers_;
   std::span<const kinematics::SolutionTurns> turns_;
@@ -235,6 +243,12 @@ struct WrappedPathWorkspace {
     std::vector<std::array<std::array<std::int8_t, kinematics::kMaxTurnVariants>, kinematics::kArmJoints>> turn_from;
   };
   BranchBounds bounds;
+  /// A bounded pass's screen of one target branch's variants (wrapped_path.cpp, screen_variants).
+  struct VariantScreen {
+    double least_cost = kInfinity, least_carriage = kInfinity;
+    std::array<std::array<double, kinematics::kMaxTurnVariants>, kinematics::kArmJoints> least_square{};
+  };
+  VariantScreen screen;
   /// Whether the last pass skipped vertices (shortest_wrapped_path_bounded): a later pass
   /// starts from layer 1 whatever first_layer it is given.
   bool costs_skipped = false;

@@ -40,6 +40,31 @@ struct IkSolutions {
   bool truncated = false;  ///< true when more solutions existed than kCapacity
 };
 
+/// solve_ik's solutions before they are listed one by one: per distinct analytic branch, each arm
+/// joint's values 2π apart. Expanding every branch as the product of its joints' values, the last
+/// joint fastest, gives solve_ik's solutions bit for bit, in its order (solve_ik is that
+/// expansion). For a caller that needs a branch's variants only as that product — the wrapped IK
+/// graph's lower bound — it saves writing them out.
+/// Left uninitialised (solve_ik_branches writes what it reports), as solve_ik keeps one on its
+/// stack per call.
+struct IkBranch {
+  std::array<int, kArmJoints> turns;  ///< n_j, the values of joint j
+  /// Joint j's value at turn t (rad), t < turns[j], increasing.
+  std::array<std::array<double, kMaxTurnVariants>, kArmJoints> value;
+  /// Variants solve_ik lists: the whole product, or the prefix that fitted its capacity.
+  int count;
+};
+
+struct IkBranches {
+  static constexpr int kCapacity = AnalyticSolutions::kCapacity;
+  std::array<IkBranch, kCapacity> branch;
+  int count = 0;
+  int solutions = 0;        ///< Σ branch[b].count, at most IkSolutions::kCapacity
+  bool truncated = false;   ///< as IkSolutions::truncated
+  bool on_rail = false;     ///< the solutions carry the carriage as joint 6
+  double carriage_m = 0;
+};
+
 /// Angular tolerance (rad, per joint, modulo 2π) under which two branches count as one.
 /// Singular poses make branches coincide only to about √ε ≈ 1.5e-8 rad, hence not tighter.
 inline constexpr double kDuplicateTolerance = 1e-6;
@@ -58,6 +83,10 @@ inline constexpr double kDuplicateTolerance = 1e-6;
 /// travel), which every solution carries as joint 6; without one `carriage_m` is ignored.
 void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out,
               double carriage_m = 0) noexcept;
+
+/// solve_ik's solutions as branches (see IkBranch); the same guarantees.
+void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkBranches& out,
+                       double carriage_m = 0) noexcept;
 
 /// Why solve_ik finds no configuration for a pose, and by how much.
 struct ReachShortfall {
