@@ -128,9 +128,11 @@ void solve_ik_before(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, I
                                           world_T_tcp *
                                           robot.flange_T_tcp().inverse(Eigen::Isometry);
   AnalyticSolutions raw;
-  const auto* opw = std::get_if<OpwModel>(&robot.analytic_model());
-  if (!opw) return;
-  opw_inverse_before(*opw, base_T_flange, raw);
+  if (const auto* opw = std::get_if<OpwModel>(&robot.analytic_model())) {
+    opw_inverse_before(*opw, base_T_flange, raw);
+  } else {  // the UR closed form did not change
+    analytic_inverse(robot.analytic_model(), base_T_flange, raw);
+  }
 
   ArmJoints distinct[AnalyticSolutions::kCapacity];
   int distinct_count = 0;

@@ -12,7 +12,8 @@ namespace pipegrasp::reference {
 void opw_inverse_before(const kinematics::OpwModel& model, const Eigen::Isometry3d& base_T_flange,
                         kinematics::AnalyticSolutions& out) noexcept;
 
-/// kinematics::solve_ik as before, for a robot with an OPW model (UR robots: count 0).
+/// kinematics::solve_ik as before: the closed form above for an OPW model (the current one for
+/// a UR model, which did not change), and every solution's turn variants listed one by one.
 void solve_ik_before(const kinematics::Robot& robot, const Eigen::Isometry3d& world_T_tcp,
                      kinematics::IkSolutions& out) noexcept;
 

@@ -639,10 +639,20 @@ bool append_branches(State& s, std::size_t i, double carriage_m) {
       stride *= from.turns[j];
       std::copy_n(from.value[j].begin(), from.turns[j], to.value[j].begin());
     }
-    for (int k = 0; k < from.count; ++k) {
-      s.vertex_turns.push_back(turns);
-      std::size_t j = kinematics::kArmJoints - 1;
-      while (++turns.turn[j] == from.turns[j] && j > 0) turns.turn[j--] = 0;
+    // The variants' turns as solve_ik counts them, the last joint fastest: a block per joint,
+    // the block of the joints after it repeated once per further turn.
+    const std::size_t first = s.vertex_turns.size();
+    s.vertex_turns.resize(first + static_cast<std::size_t>(from.count));
+    kinematics::SolutionTurns* out = s.vertex_turns.data() + first;
+    out[0] = turns;
+    std::size_t block = 1;
+    for (std::size_t j = kinematics::kArmJoints; j-- > 0;) {
+      for (int t = 1; t < from.turns[j]; ++t) {
+        kinematics::SolutionTurns* copy = out + static_cast<std::size_t>(t) * block;
+        std::copy_n(out, block, copy);
+        for (std::size_t k = 0; k < block; ++k) copy[k].turn[j] = static_cast<std::uint8_t>(t);
+      }
+      block *= static_cast<std::size_t>(from.turns[j]);
     }
   }
   return true;

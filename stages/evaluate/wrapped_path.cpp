@@ -411,50 +411,6 @@ double group_bound_of(const WrappedPathWorkspace& ws, const WrappedPathWorkspace
   return low;
 }
 
-// A bound per variant of a target branch, separable by joint, from every source that can matter
-// to it: with L the least source cost, C the least carriage term and M_j[t] the least over the
-// sources of nearest(j, t), each edge into the variant with turns tv costs at least
-// fl(L + fl(w·B)), B = fl(C + Σ_j M_j[tv_j])·kSlack: each term is at most the edge's (the
-// argument above Scan), summed in another order, which kSlack covers. The sources that can
-// matter are those of the carriage groups whose bound lies at or below `threshold`: every edge
-// from another group costs more than the threshold.
-void screen_variants(const WrappedGraph& graph, std::size_t i, int target, double threshold, double weight,
-                     double carriage_m_per_rad, WrappedPathWorkspace& ws) {
-  auto& screen = ws.screen;
-  screen.least_cost = kInfinity;
-  screen.least_carriage = kInfinity;
-  const TurnBranch& to = graph.branches(i)[static_cast<std::size_t>(target)];
-  for (std::size_t j = 0; j < kJoints; ++j) screen.least_square[j].fill(kInfinity);
-  for (const auto& [group_bound, g] : ws.group_order) {
-    if (group_bound == kInfinity || group_bound > threshold) break;
-    const auto& group = ws.groups[g];
-    if (!ws.group_filled[g]) {
-      ws.group_filled[g] = 1;
-      fill_squares(graph, i, target, carriage_m_per_rad, ws, group.begin, group.end);
-      ws.group_bound[g] = group_bound_of(ws, group, to, weight);
-    }
-    for (std::size_t k = group.begin; k < group.end; ++k) {
-      const Source& s = ws.sources[k];
-      if (s.lowest == kInfinity) continue;
-      screen.least_cost = std::min(screen.least_cost, s.lowest);
-      screen.least_carriage = std::min(screen.least_carriage, s.carriage_square);
-      for (std::size_t j = 0; j < kJoints; ++j) {
-        for (int t = 0; t < to.turns[j]; ++t) {
-          double& least = screen.least_square[j][static_cast<std::size_t>(t)];
-          least = std::min(least, s.nearest(j, t));
-        }
-      }
-    }
-  }
-}
-
-double variant_bound(const WrappedPathWorkspace::VariantScreen& screen, const Turns& tv, double weight) {
-  if (screen.least_cost == kInfinity) return kInfinity;
-  double rest = screen.least_carriage;
-  for (std::size_t j = kJoints; j-- > 0;) rest += screen.least_square[j][static_cast<std::size_t>(tv[j])];
-  return screen.least_cost + weight * (rest * kSlack);
-}
-
 // shortest_wrapped_path's pass. With `bounds`, an edge into a variant of global branch g whose
 // cost is at or above bounds->useless_from[g] is taken for none (see prepare_bounds): the scan
 // starts with it as its best candidate, and a whole branch none of whose edges can be cheaper
@@ -544,8 +500,6 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
         std::sort(ws.group_order.begin(), ws.group_order.end(),
                   [](const auto& a, const auto& c) { return a.first < c.first || (a.first == c.first && a.second < c.second); });
       }
-      const bool screened = bounds != nullptr;
-      if (screened) screen_variants(graph, i, static_cast<int>(b), useless_from, weight, carriage_m_per_rad, ws);
       Turns tv{};
       auto& order = ws.source_order;
       order.resize(ws.sources.size());
@@ -555,10 +509,6 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
           while (++tv[j] == to.turns[j]) tv[j--] = 0;
         }
         if (!ws.stale[static_cast<std::size_t>(to.first + o)]) continue;
-        if (screened && variant_bound(ws.screen, tv, weight) > useless_from) {
-          set(static_cast<std::size_t>(to_first + o), kInfinity, -1);
-          continue;
-        }
         Scan scan{graph, i, static_cast<int>(b), tv, weight, check_edges, useless_from};
         for (const auto& [group_bound, g] : ws.group_order) {
           if (group_bound == kInfinity || group_bound > scan.best) {

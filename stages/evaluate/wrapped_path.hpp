@@ -243,12 +243,6 @@ struct WrappedPathWorkspace {
     std::vector<std::array<std::array<std::int8_t, kinematics::kMaxTurnVariants>, kinematics::kArmJoints>> turn_from;
   };
   BranchBounds bounds;
-  /// A bounded pass's screen of one target branch's variants (wrapped_path.cpp, screen_variants).
-  struct VariantScreen {
-    double least_cost = kInfinity, least_carriage = kInfinity;
-    std::array<std::array<double, kinematics::kMaxTurnVariants>, kinematics::kArmJoints> least_square{};
-  };
-  VariantScreen screen;
   /// Whether the last pass skipped vertices (shortest_wrapped_path_bounded): a later pass
   /// starts from layer 1 whatever first_layer it is given.
   bool costs_skipped = false;

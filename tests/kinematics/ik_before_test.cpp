@@ -7,7 +7,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <regex>
+#include <string>
 #include <vector>
 
 #include "core/pose.hpp"
@@ -76,12 +80,34 @@ TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
   compare_on(lateral, 42, 100000, "opw with b");
 }
 
+// The UR10e with every joint's range widened to ±3π less a little: 3⁶ = 729 turn variants a
+// branch, more than IkSolutions holds, so that solve_ik truncates.
+Robot ur10e_with_three_turns() {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pipegrasp-ik-three-turns";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path shipped = std::filesystem::path(test::robot_path("ur10e")).parent_path();
+  auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string urdf = std::regex_replace(read(shipped / "urdf" / "ur10e.urdf"),
+                                              std::regex(R"(lower="[-0-9.]+" upper="[0-9.]+")"),
+                                              R"(lower="-9.42" upper="9.42")");
+  std::filesystem::create_directories(dir / "urdf");
+  std::ofstream(dir / "urdf" / "ur10e.urdf") << urdf;
+  std::ofstream(dir / "ur10e.yaml") << read(shipped / "ur10e.yaml");
+  return Robot::load(dir / "ur10e.yaml");
+}
+
 TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
   auto now = std::make_unique<IkSolutions>(), before = std::make_unique<IkSolutions>();
-  for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx"}) {
-    const Robot& r = test::shipped(name);
+  const Robot wide = ur10e_with_three_turns();
+  int truncated = 0;
+  for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e", "wide"}) {
+    const bool turns_often = name[0] == 'u' || name[0] == 'w';
+    const Robot& r = name[0] == 'w' ? wide : test::shipped(name);
     std::mt19937_64 rng(43);
-    for (int n = 0; n < 50000; ++n) {
+    for (int n = 0; n < (turns_often ? 2000 : 50000); ++n) {
       Joints q = test::random_joints(r, rng);
       // Every other pose with joint 0, 1 or 2 at a limit, where solve_ik decides within
       // rounding whether a branch fits, before its wrist is computed.
@@ -94,6 +120,7 @@ TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
       reference::solve_ik_before(r, target, *before);
       ASSERT_EQ(now->count, before->count) << name;
       ASSERT_EQ(now->truncated, before->truncated) << name;
+      truncated += now->truncated ? 1 : 0;
       for (int s = 0; s < now->count; ++s) {
         const Joints& a = now->q[static_cast<std::size_t>(s)];
         const Joints& b = before->q[static_cast<std::size_t>(s)];
@@ -102,6 +129,7 @@ TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
       }
     }
   }
+  EXPECT_GT(truncated, 1000);  // the wide UR10e's every pose
 }
 
 // Solving within ranges of joints 0–2 gives the full solve's branches whose joints 0–2 fit the
