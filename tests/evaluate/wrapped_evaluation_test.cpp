@@ -7,9 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <algorithm>
 #include <bit>
-#include <cstdlib>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +16,7 @@
 #include <string>
 
 #include "evaluate/evaluator.hpp"
+#include "support/three_turn_ur10e.hpp"
 
 namespace pipegrasp::evaluate {
 namespace {
@@ -122,6 +121,29 @@ TEST(WrappedSearch, SameResultsAsCheckingEveryVariantOnTheAbb) {
 TEST(WrappedSearch, SameResultsAsCheckingEveryVariantWithAFreeCarriage) {
   const Tally tally = compare("jobs/nightly/pipe1-transfer.yaml", 12, 6, 22);
   EXPECT_GT(tally.infeasible + tally.feasible, 0);
+}
+
+// A UR10e whose joints turn ±3π: more variants than solve_ik lists, so that the lower bound
+// cannot build its graph from the IK's branches and solves again with the truncated lists.
+TEST(WrappedSearch, LowerBoundWithTruncatedIkListsEqualsTheDenseBound) {
+  const Pipe1 pipe1("bench/orders/pipe1-ur10e.yaml");
+  kinematics::RobotLoadOptions options;
+  options.world_T_mount = pipe1.cell->robot_mount();
+  const kinematics::Robot wide = test::ur10e_with_three_turns(options);
+  const Problem problem(pipe1.order, wide, *pipe1.cell);
+  EvaluationWorkspace wrapped(problem), dense(problem);
+  std::mt19937_64 random(23);
+  std::uniform_int_distribution<std::uint64_t> pick(0, problem.grid().size() - 1);
+  int reachable = 0;
+  for (int k = 0; k < 20000 && reachable < 8; ++k) {
+    const std::uint64_t index = pick(random);
+    const frame::GridGrasp g = problem.grid().at(index);
+    const double bound = lower_bound(problem, wrapped, g);
+    if (bound == GraspScore::kInfinityCost) continue;
+    ++reachable;
+    EXPECT_EQ(bits(bound), bits(lower_bound(problem, dense, g, IkGraphSearch::dense))) << "grasp " << index;
+  }
+  EXPECT_EQ(reachable, 8);
 }
 
 // The transfer order needs the rail: its optimum (recorded in jobs/benchmark/known_optima.yaml)

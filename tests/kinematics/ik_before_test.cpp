@@ -7,15 +7,12 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <regex>
-#include <string>
 #include <vector>
 
 #include "core/pose.hpp"
 #include "reference/ik_before.hpp"
+#include "support/three_turn_ur10e.hpp"
 #include "test_support.hpp"
 
 namespace pipegrasp::kinematics {
@@ -80,28 +77,9 @@ TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
   compare_on(lateral, 42, 100000, "opw with b");
 }
 
-// The UR10e with every joint's range widened to ±3π less a little: 3⁶ = 729 turn variants a
-// branch, more than IkSolutions holds, so that solve_ik truncates.
-Robot ur10e_with_three_turns() {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pipegrasp-ik-three-turns";
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path shipped = std::filesystem::path(test::robot_path("ur10e")).parent_path();
-  auto read = [](const std::filesystem::path& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  const std::string urdf = std::regex_replace(read(shipped / "urdf" / "ur10e.urdf"),
-                                              std::regex(R"(lower="[-0-9.]+" upper="[0-9.]+")"),
-                                              R"(lower="-9.42" upper="9.42")");
-  std::filesystem::create_directories(dir / "urdf");
-  std::ofstream(dir / "urdf" / "ur10e.urdf") << urdf;
-  std::ofstream(dir / "ur10e.yaml") << read(shipped / "ur10e.yaml");
-  return Robot::load(dir / "ur10e.yaml");
-}
-
 TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
   auto now = std::make_unique<IkSolutions>(), before = std::make_unique<IkSolutions>();
-  const Robot wide = ur10e_with_three_turns();
+  const Robot wide = pipegrasp::test::ur10e_with_three_turns();  // lists truncated
   int truncated = 0;
   for (const char* name : {"abb_irb2400_10", "kuka_kr16_2", "kuka_kr6_r700_sixx", "ur10e", "wide"}) {
     const bool turns_often = name[0] == 'u' || name[0] == 'w';
