@@ -484,7 +484,14 @@ constexpr bool joint_motion_is_the_only_edge_objective() {
 }
 static_assert(joint_motion_is_the_only_edge_objective());
 
+// The first search of a lazy search leaves out the vertices no cheapest path can reach (the same
+// cost and path); after a failed check the next one then starts again from layer 1, over every
+// vertex, and those after it only where something changed.
 double wrapped_search(State& s, std::span<int> path, std::size_t first_layer) {
+  if (first_layer == 0) {
+    return shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, s.problem->weights()[Objective::joint_motion],
+                                         s.wrapped_workspace, path, s.problem->carriage_m_per_rad());
+  }
   return shortest_wrapped_path(s.wrapped, s.branch_cost, s.problem->weights()[Objective::joint_motion],
                                s.wrapped_workspace, path, first_layer, s.problem->carriage_m_per_rad());
 }

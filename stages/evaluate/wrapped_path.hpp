@@ -19,11 +19,12 @@
 //   candidate so far, and a bound never exceeds the computed cost of any edge below it (see
 //   wrapped_path.cpp). On the UR10e's Pipe1 (8 branches of 32 variants per waypoint) it costs
 //   about 1,100 instructions per target vertex, against 256 edges for the dense pass.
-// - shortest_wrapped_path_bounded, for a single search (the lower bound), first solves the
-//   branch graph (≤ 8 branches a layer, an edge the least motion over the two branches' turns)
-//   backwards and takes one path along it as an upper bound, then leaves out every vertex no
-//   cheapest path can reach: on that Pipe1 about 40 of 256 vertices a layer are searched, and
-//   the lower bound takes about a quarter of the time the search over all of them took.
+// - shortest_wrapped_path_bounded, for a search no incremental one follows (the lower bound,
+//   and an evaluation's first search: when its path passes every check,
+//   nothing else is searched), first solves the branch graph (≤ 8 branches a layer, an edge the
+//   least motion over the two branches' turns) backwards and takes one path along it as an
+//   upper bound, then leaves out every vertex no cheapest path can reach: on that Pipe1 about 28
+//   of 256 vertices a layer are searched.
 // WrappedGraph keeps the checks a lazy search (layered_path.hpp's lazy_search) makes with
 // LazyGraph's interface, so count_cut_layers and lazy_search take either.
 
