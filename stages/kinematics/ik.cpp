@@ -67,17 +67,14 @@ Joints clamp_to_limits(const Robot& robot, Joints q) {
   return q;
 }
 
-}  // namespace
 
-void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkBranches& out,
-                       double carriage_m) noexcept {
-  out.count = 0;
-  out.solutions = 0;
-  out.truncated = false;
-  out.on_rail = robot.rail().has_value();
-  out.carriage_m = carriage_m;
+// Each distinct branch of the pose with a value of every joint within the limits, in the
+// closed form's order: emit(values, counts) with joint j's values 2π apart values[j][0 …
+// counts[j]), increasing; it returns false to stop.
+template <typename Emit>
+[[gnu::always_inline]] inline void for_each_branch(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, double carriage_m, Emit&& emit) noexcept {
   Eigen::Isometry3d mount_relative_tcp = world_T_tcp;  // the TCP as seen with the carriage at 0
-  if (out.on_rail) mount_relative_tcp.translation() -= robot.rail()->direction * carriage_m;
+  if (robot.rail()) mount_relative_tcp.translation() -= robot.rail()->direction * carriage_m;
   const Eigen::Isometry3d base_T_flange = robot.base_T_world() * mount_relative_tcp * robot.tcp_T_flange();
   // Per joint: the window a value may lie in, and the limits it is clamped onto.
   double window_lower[kArmJoints], window_upper[kArmJoints], lower[kArmJoints], upper[kArmJoints];
@@ -98,8 +95,9 @@ void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
   analytic_inverse(robot.analytic_model(), base_T_flange, usable, raw);
   if (near_skipped(raw)) analytic_inverse(robot.analytic_model(), base_T_flange, raw);
 
-  IkBranch* arm_variants_of = nullptr;  // the last branch written, while its joints 0–2 are `raw`'s
-  const ArmJoints* arm_of = nullptr;
+  double variants[kArmJoints][kMaxTurnVariants];
+  int variant_count[kArmJoints];
+  const ArmJoints* arm_variants_of = nullptr;  // the branch whose joints 0–2 `variants` holds
   ArmJoints distinct[AnalyticSolutions::kCapacity];
   int distinct_count = 0;
   for (int s = 0; s < raw.count; ++s) {
@@ -113,28 +111,15 @@ void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
     // Values of each joint that are this branch's angle plus a whole number of turns and lie
     // within the limits (Descartes #193: dropping them loses reachable configurations). The
     // two wrist branches of an arm configuration come in a row and share joints 0–2.
-    IkBranch& variants = out.branch[static_cast<std::size_t>(out.count)];
-    const bool same_arm = arm_variants_of && same_bits(*arm_of, branch, LeadingJointRanges::kJoints);
-    std::size_t first_joint = 0;
-    if (same_arm) {
-      first_joint = LeadingJointRanges::kJoints;
-      if (arm_variants_of != &variants) {
-        for (std::size_t j = 0; j < first_joint; ++j) {
-          variants.turns[j] = arm_variants_of->turns[j];
-          variants.value[j] = arm_variants_of->value[j];
-        }
-      }
-    }
+    const bool same_arm = arm_variants_of && same_bits(*arm_variants_of, branch, LeadingJointRanges::kJoints);
+    const std::size_t first_joint = same_arm ? LeadingJointRanges::kJoints : 0;
     // The joints' lowest values first, as independent computations the processor overlaps.
     double lowest[kArmJoints];
     for (std::size_t j = first_joint; j < kArmJoints; ++j) lowest[j] = lowest_turn_from(branch[j], window_lower[j]);
     bool reachable = true;
     arm_variants_of = nullptr;
     for (std::size_t j = first_joint; j < kArmJoints; ++j) {
-      if (j == LeadingJointRanges::kJoints) {
-        arm_variants_of = &variants;
-        arm_of = &branch;
-      }
+      if (j == LeadingJointRanges::kJoints) arm_variants_of = &branch;
       double value = lowest[j];
       if (!(value <= window_upper[j])) {
         reachable = false;
@@ -142,52 +127,77 @@ void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
       }
       int n = 0;
       do {
-        variants.value[j][static_cast<std::size_t>(n++)] = std::clamp(value, lower[j], upper[j]);
+        variants[j][n++] = std::clamp(value, lower[j], upper[j]);
         value += kTwoPi;
       } while (n < kMaxTurnVariants && value <= window_upper[j]);
-      variants.turns[j] = n;
+      variant_count[j] = n;
     }
     if (!reachable) continue;
-    if (out.solutions == IkSolutions::kCapacity) {
-      out.truncated = true;
-      return;
-    }
-    int product = 1;
-    for (std::size_t j = 0; j < kArmJoints; ++j) product *= variants.turns[j];
-    variants.count = std::min(product, IkSolutions::kCapacity - out.solutions);
-    out.solutions += variants.count;
-    ++out.count;
-    if (variants.count < product) {
-      out.truncated = true;
-      return;
-    }
+    if (!emit(variants, variant_count)) return;
   }
+}
+
+}  // namespace
+
+void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkBranches& out,
+                       double carriage_m) noexcept {
+  out.count = 0;
+  out.solutions = 0;
+  out.truncated = false;
+  out.on_rail = robot.rail().has_value();
+  out.carriage_m = carriage_m;
+  for_each_branch(robot, world_T_tcp, carriage_m,
+                  [&](const double (&variants)[kArmJoints][kMaxTurnVariants], const int (&variant_count)[kArmJoints]) {
+                    if (out.solutions == IkSolutions::kCapacity) {
+                      out.truncated = true;
+                      return false;
+                    }
+                    IkBranch& branch = out.branch[static_cast<std::size_t>(out.count++)];
+                    int product = 1;
+                    for (std::size_t j = 0; j < kArmJoints; ++j) {
+                      branch.turns[j] = variant_count[j];
+                      std::copy_n(variants[j], variant_count[j], branch.value[j].begin());
+                      product *= variant_count[j];
+                    }
+                    branch.count = std::min(product, IkSolutions::kCapacity - out.solutions);
+                    out.solutions += branch.count;
+                    out.truncated = branch.count < product;
+                    return !out.truncated;
+                  });
 }
 
 void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSolutions& out,
               double carriage_m) noexcept {
-  IkBranches branches;
-  solve_ik_branches(robot, world_T_tcp, branches, carriage_m);
-  const std::size_t joint_count = robot.joint_count();
   out.count = 0;
-  out.truncated = branches.truncated;
-  for (int b = 0; b < branches.count; ++b) {
-    const IkBranch& branch = branches.branch[static_cast<std::size_t>(b)];
-    int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
-    for (int k = 0; k < branch.count; ++k) {
-      SolutionTurns& turns = out.turns[static_cast<std::size_t>(out.count)];
-      Joints& q = out.q[static_cast<std::size_t>(out.count++)];
-      q = Joints(joint_count);
-      turns.branch = static_cast<std::uint16_t>(b);
-      for (std::size_t j = 0; j < kArmJoints; ++j) {
-        q[j] = branch.value[j][static_cast<std::size_t>(index[j])];
-        turns.turn[j] = static_cast<std::uint8_t>(index[j]);
-      }
-      if (branches.on_rail) q[kArmJoints] = carriage_m;
-      int j = static_cast<int>(kArmJoints) - 1;
-      while (j >= 0 && ++index[j] == branch.turns[j]) index[j--] = 0;
-    }
-  }
+  out.truncated = false;
+  const bool on_rail = robot.rail().has_value();
+  const std::size_t joint_count = robot.joint_count();
+  std::uint16_t branch_number = 0;
+  for_each_branch(robot, world_T_tcp, carriage_m,
+                  [&out, &branch_number, on_rail, joint_count, carriage_m](
+                      const double (&variants)[kArmJoints][kMaxTurnVariants], const int (&variant_count)[kArmJoints]) {
+                    int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
+                    for (;;) {
+                      if (out.count == IkSolutions::kCapacity) {
+                        out.truncated = true;
+                        return false;
+                      }
+                      SolutionTurns& turns = out.turns[static_cast<std::size_t>(out.count)];
+                      Joints& q = out.q[static_cast<std::size_t>(out.count++)];
+                      q = Joints(joint_count);
+                      turns.branch = branch_number;
+                      for (std::size_t j = 0; j < kArmJoints; ++j) {
+                        q[j] = variants[j][index[j]];
+                        turns.turn[j] = static_cast<std::uint8_t>(index[j]);
+                      }
+                      if (on_rail) q[kArmJoints] = carriage_m;
+                      int j = static_cast<int>(kArmJoints) - 1;
+                      while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
+                      if (j < 0) break;
+                    }
+                    ++branch_number;
+                    return true;
+                  });
 }
 
 ReachShortfall reach_shortfall(const Robot& robot, const Eigen::Isometry3d& world_T_tcp) noexcept {
