@@ -42,11 +42,9 @@ struct IkSolutions {
 
 /// solve_ik's solutions before they are listed one by one: per distinct analytic branch, each arm
 /// joint's values 2π apart. Expanding every branch as the product of its joints' values, the last
-/// joint fastest, gives solve_ik's solutions bit for bit, in its order (solve_ik is that
-/// expansion). For a caller that needs a branch's variants only as that product — the wrapped IK
-/// graph's lower bound — it saves writing them out.
-/// Left uninitialised (solve_ik_branches writes what it reports), as solve_ik keeps one on its
-/// stack per call.
+/// joint fastest, gives solve_ik's solutions bit for bit, in its order. For a caller that needs a
+/// branch's variants only as that product (the wrapped IK graph's lower bound) it saves writing
+/// them out. Left uninitialised: solve_ik_branches writes what it reports.
 struct IkBranch {
   std::array<int, kArmJoints> turns;  ///< n_j, the values of joint j
   /// Joint j's value at turn t (rad), t < turns[j], increasing.
