@@ -23,8 +23,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("ORDER", options->order, "order file (YAML)")->required();
   cmd->add_option("--algo", options->algo, "bees | ga | pso | exhaustive (default: the order's)")
       ->check(CLI::IsMember({"bees", "ga", "pso", "exhaustive"}));
-  cmd->add_option("--strategy", options->strategy, "str1 | str2 | str3 (bees; default: the order's)")
-      ->check(CLI::IsMember({"str1", "str2", "str3"}));
+  cmd->add_option("--strategy", options->strategy, "str1 | str2 | str3 | str4 (bees; default: the order's)")
+      ->check(CLI::IsMember({"str1", "str2", "str3", "str4"}));
   cmd->add_option("--seed", options->seed, "random seed (default: the order's)");
   cmd->add_flag("--single-ik", options->single_ik, "one numeric IK solution per waypoint (paper §6.2.4)");
   cmd->add_flag("--survey", options->survey, "exhaustive: also count the feasible grasps and their regions; the others: evaluate every grasp in full and say what blocks the order also when it is feasible");

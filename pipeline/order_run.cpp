@@ -404,7 +404,11 @@ OrderRunOutcome run_order(const OrderContext& context, const OrderRunSettings& s
     const optimise::OptimiserResult result = optimise::optimise(
         problem.pipe(), problem.grid(), optimiser,
         [&](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
-            std::span<evaluate::GraspScore> scores) { evaluator(grasps, cutoffs, scores); });
+            std::span<evaluate::GraspScore> scores) { evaluator(grasps, cutoffs, scores); },
+        {},
+        [&](std::span<const frame::GridGrasp> grasps, std::span<double> bounds) {
+          evaluator.evaluator().lower_bounds(grasps, bounds);
+        });
     // An infeasible search sends every grasp without a cutoff (the cutoffs beat feasible
     // incumbents), so the tally holds every grasp it evaluated.
     if (!result.score.feasible() || settings.survey) {

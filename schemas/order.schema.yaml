@@ -111,7 +111,7 @@ properties:
     default: {}
     properties:
       algorithm: {enum: [bees, ga, pso, exhaustive], default: bees}
-      strategy: {enum: [str1, str2, str3], default: str3}
+      strategy: {enum: [str1, str2, str3, str4], default: str3}
       seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
       max_iterations: {type: integer, minimum: 1, maximum: 100000, default: 45}
       target_cost:

@@ -31,7 +31,7 @@ void add_bench_command(CLI::App& app, const std::string& command_line) {
                    "bees, ga, pso, pagmo-pso, pagmo-sga, pagmo-abc, pagmo-de (comma-separated)")
       ->delimiter(',')
       ->group(subsets);
-  paper->add_option("--strategies", options->strategies, "BA strategies str1, str2, str3 (comma-separated)")
+  paper->add_option("--strategies", options->strategies, "BA strategies str1, str2, str3, str4 (comma-separated)")
       ->delimiter(',')
       ->group(subsets);
   paper->add_option("--sets", options->sets, "hyperparameter sets 1-9 (peers: 1-3 = population 34, 51, 102)")

@@ -191,6 +191,16 @@ struct DirectEvaluator {
   }
 };
 
+// Bounds a run's grasps directly, with the run's own workspace (Str4's BatchBounder).
+struct DirectBounder {
+  const evaluate::Problem& problem;
+  evaluate::EvaluationWorkspace& workspace;
+
+  void operator()(std::span<const frame::GridGrasp> grasps, std::span<double> bounds) const {
+    for (std::size_t i = 0; i < grasps.size(); ++i) bounds[i] = evaluate::lower_bound(problem, workspace, grasps[i]);
+  }
+};
+
 // A fresh Problem for one run, so that its deformation memo starts empty (see protocol.hpp).
 std::unique_ptr<evaluate::Problem> fresh_problem(const PipeCase& pipe, std::atomic<double>& build_seconds) {
   const auto started = Clock::now();
@@ -217,7 +227,8 @@ RunRecord run_protocol(const Configuration& c, const PipeCase& pipe, std::uint32
     parse::OptimiserSettings settings = c.settings;
     settings.seed = seed;
     settings.target_cost = pipe.optimum_total;
-    result = optimise::optimise(problem->pipe(), problem->grid(), settings, evaluator);
+    result = optimise::optimise(problem->pipe(), problem->grid(), settings, evaluator, {},
+                                DirectBounder{*problem, workspace});
   }
   RunRecord r;
   r.seconds = seconds_since(started);
@@ -306,8 +317,8 @@ void run_paper_bench(const PaperBenchOptions& options) {
     }
   }
   for (const auto& s : options.strategies) {
-    if (s != "str1" && s != "str2" && s != "str3") {
-      throw option_error("--strategies", "unknown strategy '" + s + "' (expected str1, str2 or str3)");
+    if (s != "str1" && s != "str2" && s != "str3" && s != "str4") {
+      throw option_error("--strategies", "unknown strategy '" + s + "' (expected str1, str2, str3 or str4)");
     }
   }
   for (int s : options.sets) {

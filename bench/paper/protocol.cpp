@@ -19,7 +19,7 @@ constexpr BeesSet kTable5[9] = {
 constexpr int kPopulations[3] = {34, 51, 102};
 constexpr double kMutationRates[3] = {0.2, 0.3, 0.4};
 constexpr double kConnectivities[3] = {0.1, 0.5, 1.0};
-const char* const kStrategies[3] = {"str1", "str2", "str3"};
+const char* const kStrategies[4] = {"str1", "str2", "str3", "str4"};
 
 
 parse::OptimiserSettings bees_settings(const BeesSet& set, const std::string& strategy) {

@@ -26,10 +26,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- the paper's numbers (§6.2, Tables 6–11) ----------------------------------------------
 
-// Columns of Tables 7–9 in the paper's order, then the peers (which the paper does not have).
-const char* const kColumns[] = {"Str1(BA)",  "Str2(BA)",  "Str3(BA)",  "GA",      "PSO",
-                                "pagmo-pso", "pagmo-sga", "pagmo-abc", "pagmo-de"};
-constexpr std::size_t kColumnCount = 9;
+// Columns of Tables 7–9 in the paper's order, then pipegrasp's Str4 and the peers (which the
+// paper does not have).
+const char* const kColumns[] = {"Str1(BA)", "Str2(BA)",  "Str3(BA)",  "GA",        "PSO",
+                                "Str4(BA)", "pagmo-pso", "pagmo-sga", "pagmo-abc", "pagmo-de"};
+constexpr std::size_t kColumnCount = 10;
+// Tables 10 and 11: the paper's strategies, then Str4.
+constexpr int kStrategyCount = 4;
 constexpr std::size_t kPaperColumns = 5;
 
 // Kept as printed in the paper.
@@ -337,13 +340,13 @@ void grouped_table(std::ostringstream& md, const char* group_label, const int gr
                    const char* const paper_evaluations[3][3], const char* const paper_seconds[3][3],
                    const char* const paper_success[3][3]) {
   std::vector<std::string> columns;
-  for (int s = 0; s < 3; ++s) {
+  for (int s = 0; s < kStrategyCount; ++s) {
     for (int g = 0; g < 3; ++g)
       columns.push_back("Str" + std::to_string(s + 1) + " " + std::to_string(groups[g]) + suffix);
   }
   table_header(md, columns, std::string("Strategy, ") + group_label);
   std::vector<Cell> cells;
-  for (int s = 0; s < 3; ++s) {
+  for (int s = 0; s < kStrategyCount; ++s) {
     for (int g = 0; g < 3; ++g) cells.push_back(cell_of("Str" + std::to_string(s + 1) + "(BA)", groups[g]));
   }
   auto ours = [&](auto format) {
@@ -353,8 +356,8 @@ void grouped_table(std::ostringstream& md, const char* group_label, const int gr
   };
   auto paper = [&](const char* const values[3][3]) {
     std::vector<std::string> row;
-    for (int s = 0; s < 3; ++s) {
-      for (int g = 0; g < 3; ++g) row.push_back(values[s][g]);
+    for (int s = 0; s < kStrategyCount; ++s) {
+      for (int g = 0; g < 3; ++g) row.push_back(s < 3 ? values[s][g] : kMissing);
     }
     return row;
   };

@@ -30,6 +30,12 @@ void ParallelEvaluator::evaluate(std::span<const frame::GridGrasp> grasps, std::
   });
 }
 
+void ParallelEvaluator::lower_bounds(std::span<const frame::GridGrasp> grasps, std::span<double> bounds) {
+  for_each(grasps.size(), [&](std::size_t i, EvaluationWorkspace& workspace) {
+    bounds[i] = lower_bound(problem_, workspace, grasps[i]);
+  });
+}
+
 void ParallelEvaluator::for_each(std::size_t count,
                                  const std::function<void(std::size_t i, EvaluationWorkspace& workspace)>& task) {
   std::atomic<std::size_t> next{0};

@@ -27,6 +27,9 @@ class ParallelEvaluator {
   /// As above, and hands every evaluation's detail to `sink`.
   void evaluate(std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
                 std::span<GraspScore> scores, const DetailSink& sink);
+  /// bounds[i] = lower_bound(grasps[i]) for every i (the spans have the same size): an
+  /// optimise::BatchBounder.
+  void lower_bounds(std::span<const frame::GridGrasp> grasps, std::span<double> bounds);
   /// Calls task(i, workspace) for every i < count, spread over the threads, each with the
   /// workspace of the thread it runs on; calls for different i may run concurrently.
   void for_each(std::size_t count, const std::function<void(std::size_t i, EvaluationWorkspace& workspace)>& task);

@@ -2,8 +2,10 @@
 // documented at run_bees in optimiser.hpp and in neighbourhood.hpp.
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 
 #include "optimise/neighbourhood.hpp"
 #include "optimise/optimiser.hpp"
@@ -42,16 +44,124 @@ bool site_before(const Site& a, const Site& b) {
   return detail::ranks_before(a.score, a.index, b.score, b.index);
 }
 
+// Str4: how many times an empty recruit slot and an empty scout slot are drawn for, at most.
+constexpr int kRecruitDraws = 8;
+constexpr int kScoutDraws = 16;
+
+// Whether a grasp whose total is at least `bound` can matter against `cutoff` (a cutoff_beating
+// value): a feasible incumbent is beaten only below its total, or at it by a lower grid index;
+// without a feasible incumbent only a grasp that reaches every waypoint is worth evaluating.
+bool may_beat(double bound, double cutoff) noexcept {
+  return cutoff < evaluate::GraspScore::kInfinityCost ? bound <= cutoff
+                                                      : bound < evaluate::GraspScore::kInfinityCost;
+}
+
+// One Str4 iteration's grasps, appended to `candidates` (recruits_begin as run_bees keeps it;
+// the scouts follow the last site's recruits). Every grasp is new to the run and to the
+// iteration, and its lower bound says it may beat its incumbent: a recruit its site, a scout
+// the best grasp so far.
+//  - The best site, when elite and feasible, first takes its grid neighbours one step away in
+//    len and φ, either θ (Str3's moves, so across a node too), lowest bound first: every one
+//    that may beat it is evaluated within an iteration or two, so a site that stops moving sits
+//    on a local optimum of the grid, not a step beside it.
+//  - The other recruit slots draw Str3 recruits, each slot again while its draw cannot matter,
+//    at most kRecruitDraws times; a slot still empty goes to the scouts.
+//  - Scouts are random grasps, each slot drawn again likewise at most kScoutDraws times; any
+//    slot still empty takes a random grasp as it comes, so that the iteration has ns grasps.
+// The draws of one round are bounded in one call.
+void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& grid, const parse::BeesSettings& b,
+                       const std::vector<Site>& sites, Random& random, detail::Run& run,
+                       std::vector<Candidate>& candidates, std::vector<double>& cutoffs,
+                       std::vector<std::size_t>& recruits_begin) {
+  std::unordered_set<std::uint64_t> taken;  // generated in this iteration
+  auto fresh = [&](const frame::GridGrasp& g) {
+    const std::uint64_t index = grid.index_of(g);
+    return !run.scored(index) && !taken.contains(index);
+  };
+  // Slot groups: one per site, then the scouts.
+  const std::size_t scouts = sites.size();
+  std::vector<std::vector<frame::GridGrasp>> chosen(sites.size() + 1);
+  std::vector<std::size_t> wanted(sites.size() + 1, 0);
+  std::vector<double> cutoff(sites.size() + 1, run.best().cutoff());
+  std::size_t recruits = 0;
+  for (std::size_t s = 0; s < sites.size(); ++s) {
+    wanted[s] = static_cast<std::size_t>(static_cast<int>(s) < b.ne ? b.nre : b.nrb);
+    cutoff[s] = detail::cutoff_beating(sites[s].score);
+  }
+
+  if (!sites.empty() && b.ne > 0 && sites[0].score.feasible()) {
+    std::vector<frame::GridGrasp> ring;
+    for (int d_len = -1; d_len <= 1; ++d_len) {
+      for (int d_phi = -1; d_phi <= 1; ++d_phi) {
+        for (const bool flip : {false, true}) {
+          if (d_len == 0 && d_phi == 0 && !flip) continue;
+          ring.push_back(apply_move(frame, grid, sites[0].grasp, LocalMove{0, d_len, d_phi, flip}, Strategy::str4, random));
+        }
+      }
+    }
+    const std::vector<double> bounds = run.bounds(ring);
+    std::vector<std::size_t> order(ring.size());
+    for (std::size_t i = 0; i < ring.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      if (bounds[x] != bounds[y]) return bounds[x] < bounds[y];
+      return grid.index_of(ring[x]) < grid.index_of(ring[y]);
+    });
+    for (std::size_t i : order) {
+      if (chosen[0].size() == wanted[0] || !may_beat(bounds[i], cutoff[0]) || !fresh(ring[i])) continue;
+      taken.insert(grid.index_of(ring[i]));
+      chosen[0].push_back(ring[i]);
+    }
+  }
+
+  // Rounds of one draw per empty slot of the groups in [first, last).
+  auto draw_rounds = [&](std::size_t first, std::size_t last, int rounds) {
+    for (int round = 0; round < rounds; ++round) {
+      std::vector<frame::GridGrasp> pool;
+      std::vector<std::size_t> owner;
+      for (std::size_t s = first; s < last; ++s) {
+        for (std::size_t k = chosen[s].size(); k < wanted[s]; ++k) {
+          pool.push_back(s == scouts ? random_grasp(grid, random)
+                                     : local_search_grasp(frame, grid, sites[s].grasp, sites[s].ngh, Strategy::str4, random));
+          owner.push_back(s);
+        }
+      }
+      if (pool.empty()) return;
+      const std::vector<double> bounds = run.bounds(pool);
+      for (std::size_t i = 0; i < pool.size(); ++i) {
+        const std::size_t s = owner[i];
+        if (chosen[s].size() == wanted[s] || !may_beat(bounds[i], cutoff[s]) || !fresh(pool[i])) continue;
+        taken.insert(grid.index_of(pool[i]));
+        chosen[s].push_back(pool[i]);
+      }
+    }
+  };
+  draw_rounds(0, scouts, kRecruitDraws);
+  for (std::size_t s = 0; s < scouts; ++s) recruits += chosen[s].size();
+  wanted[scouts] = static_cast<std::size_t>(b.ns) - recruits;
+  draw_rounds(scouts, scouts + 1, kScoutDraws);
+  while (chosen[scouts].size() < wanted[scouts]) chosen[scouts].push_back(random_grasp(grid, random));
+
+  for (std::size_t s = 0; s <= scouts; ++s) {
+    recruits_begin.push_back(candidates.size());
+    for (const frame::GridGrasp& g : chosen[s]) {
+      candidates.push_back({g, s == scouts ? std::nullopt : std::optional<frame::GridGrasp>(sites[s].grasp)});
+      cutoffs.push_back(s == scouts ? evaluate::GraspScore::kInfinityCost : cutoff[s]);
+    }
+  }
+}
+
 }  // namespace
 
 OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
-                         const GenerationObserver& observer) {
+                         const GenerationObserver& observer, const BatchBounder& bound) {
   validate(settings);
   const Strategy strategy = parse_strategy(settings.strategy);
+  const bool bounded = strategy == Strategy::str4;
+  if (bounded && !bound) throw std::invalid_argument("the Bees Algorithm's Str4 needs a BatchBounder");
   const parse::BeesSettings& b = settings.bees;
   Random random(settings.seed);
-  detail::Run run(grid, settings, evaluate, observer);
+  detail::Run run(grid, settings, evaluate, observer, bound);
 
   std::vector<Candidate> candidates;
   std::vector<double> cutoffs;   // parallel to candidates: a recruit matters only if it beats its site
@@ -66,8 +176,13 @@ OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& 
   };
 
   candidates.reserve(static_cast<std::size_t>(b.ns));
-  for (int i = 0; i < b.ns; ++i) candidates.push_back({random_grasp(grid, random), std::nullopt});
-  add_scouts(0, run.evaluate_iteration(candidates));
+  if (bounded) {
+    std::vector<std::size_t> scouts_begin;
+    bounded_iteration(frame, grid, b, {}, random, run, candidates, cutoffs, scouts_begin);
+  } else {
+    for (int i = 0; i < b.ns; ++i) candidates.push_back({random_grasp(grid, random), std::nullopt});
+  }
+  add_scouts(0, run.evaluate_iteration(candidates, cutoffs));
 
   while (!run.done()) {
     // Rank; a grasp held twice (a scout landing on a site, two sites converging) keeps only
@@ -84,23 +199,27 @@ OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& 
     candidates.clear();
     cutoffs.clear();
     std::vector<std::size_t> recruits_begin;  // per site, its first recruit in `candidates`
-    for (std::size_t s = 0; s < sites.size(); ++s) {
+    if (bounded) {
+      bounded_iteration(frame, grid, b, sites, random, run, candidates, cutoffs, recruits_begin);
+    } else {
+      for (std::size_t s = 0; s < sites.size(); ++s) {
+        recruits_begin.push_back(candidates.size());
+        const int recruits = static_cast<int>(s) < b.ne ? b.nre : b.nrb;
+        const double cutoff = detail::cutoff_beating(sites[s].score);
+        for (int r = 0; r < recruits; ++r) {
+          candidates.push_back(
+              {local_search_grasp(frame, grid, sites[s].grasp, sites[s].ngh, strategy, random),
+               sites[s].grasp});
+          cutoffs.push_back(cutoff);
+        }
+      }
       recruits_begin.push_back(candidates.size());
-      const int recruits = static_cast<int>(s) < b.ne ? b.nre : b.nrb;
-      const double cutoff = detail::cutoff_beating(sites[s].score);
-      for (int r = 0; r < recruits; ++r) {
-        candidates.push_back(
-            {local_search_grasp(frame, grid, sites[s].grasp, sites[s].ngh, strategy, random),
-             sites[s].grasp});
-        cutoffs.push_back(cutoff);
+      while (candidates.size() < static_cast<std::size_t>(b.ns)) {
+        candidates.push_back({random_grasp(grid, random), std::nullopt});
+        cutoffs.push_back(evaluate::GraspScore::kInfinityCost);
       }
     }
-    recruits_begin.push_back(candidates.size());
-    const std::size_t scouts_begin = candidates.size();
-    while (candidates.size() < static_cast<std::size_t>(b.ns)) {
-      candidates.push_back({random_grasp(grid, random), std::nullopt});
-      cutoffs.push_back(evaluate::GraspScore::kInfinityCost);
-    }
+    const std::size_t scouts_begin = recruits_begin.back();
 
     const std::vector<evaluate::GraspScore> scores = run.evaluate_iteration(candidates, cutoffs);
 

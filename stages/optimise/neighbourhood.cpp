@@ -25,8 +25,9 @@ Strategy parse_strategy(std::string_view name) {
   if (name == "str1") return Strategy::str1;
   if (name == "str2") return Strategy::str2;
   if (name == "str3") return Strategy::str3;
+  if (name == "str4") return Strategy::str4;
   throw std::invalid_argument("unknown local search strategy '" + std::string(name) +
-                              "' (expected str1, str2 or str3)");
+                              "' (expected str1, str2, str3 or str4)");
 }
 
 int clamp_len(const frame::GraspGrid& grid, int section, long long len_index) {
@@ -64,6 +65,7 @@ frame::GridGrasp apply_move(const frame::PipeFrame& frame, const frame::GraspGri
       g.len_index = clamp_len(grid, g.section, pos);
       return g;
     case Strategy::str3:
+    case Strategy::str4:
       break;
   }
 

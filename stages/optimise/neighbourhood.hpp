@@ -20,9 +20,13 @@ enum class Strategy {
   str1,  ///< S and len vary independently; len is clamped to the new section's limits.
   str2,  ///< S never changes; len is clamped to the section's limits.
   str3,  ///< S changes only when len runs off an end: the move continues on a connected section.
+  /// Str3's moves, steered by lower bounds (optimise::BatchBounder): scouts and recruits that
+  /// cannot matter are not evaluated, and the best site's nearest grid neighbours are searched
+  /// exactly. The Bees Algorithm's own extension, not the paper's (run_bees).
+  str4,
 };
 
-/// "str1" | "str2" | "str3"; throws std::invalid_argument for anything else.
+/// "str1" | "str2" | "str3" | "str4"; throws std::invalid_argument for anything else.
 Strategy parse_strategy(std::string_view name);
 
 /// The largest len index on `section` (its grid holds 0 … last_len_index).

@@ -14,8 +14,8 @@ bool reaches_target(const evaluate::GraspScore& score, double target) noexcept {
 
 OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
-                         const GenerationObserver& observer) {
-  if (settings.algorithm == "bees") return run_bees(frame, grid, settings, evaluate, observer);
+                         const GenerationObserver& observer, const BatchBounder& bound) {
+  if (settings.algorithm == "bees") return run_bees(frame, grid, settings, evaluate, observer, bound);
   if (settings.algorithm == "ga") return run_ga(frame, grid, settings, evaluate, observer);
   if (settings.algorithm == "pso") return run_pso(frame, grid, settings, evaluate, observer);
   if (settings.algorithm == "exhaustive") {

@@ -54,6 +54,15 @@ using BatchEvaluator = std::function<void(std::span<const frame::GridGrasp> gras
                                           std::span<const double> cutoffs,
                                           std::span<evaluate::GraspScore> scores)>;
 
+/// Fills bounds[i] with a lower bound on the total of grasps[i] (the spans have the same size,
+/// never zero): no feasible grasp's total is below it, and kInfinityCost may say the grasp is
+/// infeasible. The bound must depend on the grasp alone — not on the order, the thread or what
+/// was bounded before — so the caller may compute the batch in any order on any number of
+/// threads (evaluate::lower_bound, ParallelEvaluator::lower_bounds). A bound is not an
+/// evaluation: it does not count in OptimiserResult::evaluations nor in the generated-grasp
+/// budget. Only Str4 asks for bounds; called from the thread that called optimise().
+using BatchBounder = std::function<void(std::span<const frame::GridGrasp> grasps, std::span<double> bounds)>;
+
 /// One generated grasp, as shown to a GenerationObserver.
 struct Candidate {
   frame::GridGrasp grasp;
@@ -83,6 +92,7 @@ struct OptimiserResult {
   int iterations = 0;               ///< iterations run (≤ max_iterations)
   std::uint64_t evaluations = 0;    ///< distinct grasps sent to the BatchEvaluator
   std::uint64_t generated = 0;      ///< grasps generated, repeats included
+  std::uint64_t bounds = 0;         ///< distinct grasps sent to the BatchBounder (Str4)
   bool reached_target = false;      ///< stopped because the target cost was reached
   std::vector<TraceEntry> trace;    ///< one entry per iteration
 };
@@ -99,10 +109,11 @@ bool reaches_target(const evaluate::GraspScore& score, double target) noexcept;
 /// and for settings no run can use (max_iterations < 1; BA: ns < 1, nb > ns, ne > nb,
 /// ne·nre + (nb − ne)·nrb > ns, stlim < 1, neighbourhood or shrink outside (0, 1]; GA and PSO:
 /// population < 2, mutation rate outside [0, 1], connectivity outside (0, 1]). Exceptions
-/// from `evaluate` propagate unchanged.
+/// from `evaluate` propagate unchanged. `bound` is required by the Bees Algorithm with Str4
+/// (std::invalid_argument without it) and ignored otherwise.
 OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
-                         const GenerationObserver& observer = {});
+                         const GenerationObserver& observer = {}, const BatchBounder& bound = {});
 
 // The algorithms on their own (optimise() dispatches to them). Each documents in its source
 // where the paper leaves a choice open.
@@ -121,7 +132,7 @@ OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& 
 ///  - Neighbourhoods: see neighbourhood_size and apply_move in optimise/neighbourhood.hpp.
 OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
-                         const GenerationObserver& observer = {});
+                         const GenerationObserver& observer = {}, const BatchBounder& bound = {});
 
 /// Genetic algorithm, paper §6.1: real-value (grid index) encoding of (S, len, φ, θ); binary
 /// tournament selection; single-point crossover with rate 1; each gene mutates with

@@ -67,12 +67,35 @@ std::vector<evaluate::GraspScore> Run::evaluate_iteration(const std::vector<Cand
   return scores;
 }
 
+std::vector<double> Run::bounds(std::span<const frame::GridGrasp> grasps) {
+  std::vector<frame::GridGrasp> fresh;
+  std::vector<std::uint64_t> fresh_indices;
+  for (const frame::GridGrasp& g : grasps) {
+    const std::uint64_t index = grid_.index_of(g);
+    if (bound_memo_.emplace(index, 0.0).second) {
+      fresh.push_back(g);
+      fresh_indices.push_back(index);
+    }
+  }
+  if (!fresh.empty()) {
+    std::vector<double> fresh_bounds(fresh.size(), 0.0);
+    bound_(std::span<const frame::GridGrasp>(fresh), std::span<double>(fresh_bounds));
+    for (std::size_t i = 0; i < fresh.size(); ++i) bound_memo_[fresh_indices[i]] = fresh_bounds[i];
+  }
+  std::vector<double> out;
+  out.reserve(grasps.size());
+  for (const frame::GridGrasp& g : grasps) out.push_back(bound_memo_.at(grid_.index_of(g)));
+  return out;
+}
+
 bool Run::done() const noexcept {
   return reached_target_ || iteration_ >= settings_.max_iterations;
 }
 
 OptimiserResult Run::result() && {
-  return best_.result(iteration_, memo_.size(), generated_, reached_target_, std::move(trace_));
+  OptimiserResult r = best_.result(iteration_, memo_.size(), generated_, reached_target_, std::move(trace_));
+  r.bounds = bound_memo_.size();
+  return r;
 }
 
 }  // namespace detail

@@ -73,7 +73,7 @@ struct PsoSettings {
 /// optimiser: which search runs, and its parameters.
 struct OptimiserSettings {
   std::string algorithm = "bees";  ///< bees | ga | pso | exhaustive
-  std::string strategy = "str3";   ///< the Bees Algorithm's local search: str1 | str2 | str3
+  std::string strategy = "str3";   ///< the Bees Algorithm's local search: str1 | str2 | str3 | str4
   std::uint32_t seed = 1;          ///< of the run's one random generator
   int max_iterations = 45;         ///< iterations at most (the first is the initial population)
   /// Stop once the best grasp is within 0.1% of this total (optimise::reaches_target).

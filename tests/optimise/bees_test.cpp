@@ -29,7 +29,7 @@ TEST_P(BeesRate, ReachesTheOptimumOnMostSeeds) {
   for (std::uint32_t seed = 1; seed <= 50; ++seed) {
     parse::OptimiserSettings s = bees_set7(GetParam().strategy, seed);
     s.target_cost = Synthetic::kOptimalCost;
-    const OptimiserResult r = optimise(problem.frame, problem.grid, s, problem.evaluator());
+    const OptimiserResult r = optimise(problem.frame, problem.grid, s, problem.evaluator(), {}, problem.bounder());
     reached += r.reached_target;
     evaluations += static_cast<double>(r.evaluations);
     if (r.reached_target) {
@@ -43,7 +43,7 @@ TEST_P(BeesRate, ReachesTheOptimumOnMostSeeds) {
 
 INSTANTIATE_TEST_SUITE_P(BeesAlgorithm, BeesRate,
                          ::testing::Values(RateCase{"str1", 40}, RateCase{"str2", 45},
-                                           RateCase{"str3", 45}),
+                                           RateCase{"str3", 45}, RateCase{"str4", 50}),
                          [](const auto& p) { return std::string(p.param.strategy); });
 
 TEST(BeesAlgorithm, Str3FindsTheExactOptimumWithoutATarget) {
@@ -142,6 +142,55 @@ TEST(BeesAlgorithm, RecruitsFollowTheirStrategyInARun) {
   EXPECT_LT(crossings["str3"], crossings["str1"]);
 }
 
+// Str4 evaluates a recruit only when its bound says it may beat its site: every grasp sent with a
+// finite cutoff (the site's total, made the next double up) has a bound below it. Scouts go
+// without a cutoff; they are the only grasps of an iteration that can repeat one scored before.
+TEST(BeesAlgorithm, Str4EvaluatesOnlyRecruitsWhoseBoundMayBeatTheirSite) {
+  const Synthetic problem;
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    std::size_t sent = 0, with_cutoff = 0;
+    std::uint64_t bounded = 0;
+    const BatchEvaluator evaluator = [&](std::span<const frame::GridGrasp> grasps, std::span<const double> cutoffs,
+                                         std::span<evaluate::GraspScore> scores) {
+      for (std::size_t i = 0; i < grasps.size(); ++i) {
+        scores[i] = problem.score(grasps[i]);
+        ++sent;
+        if (cutoffs[i] < evaluate::GraspScore::kInfinityCost) {
+          ++with_cutoff;
+          EXPECT_LT(problem.bound(grasps[i]), cutoffs[i]) << problem.grid.label(problem.frame, grasps[i]);
+        }
+      }
+    };
+    const OptimiserResult r = optimise(problem.frame, problem.grid, bees_set7("str4", seed), evaluator, {},
+                                       problem.bounder(&bounded));
+    EXPECT_EQ(r.iterations, 45);
+    EXPECT_EQ(r.evaluations, sent);
+    EXPECT_EQ(r.bounds, bounded);  // each distinct grasp bounded once
+    EXPECT_GT(with_cutoff, 100u);
+    EXPECT_GT(r.bounds, r.evaluations);
+    EXPECT_EQ(r.best, problem.optimum);
+  }
+}
+
+// The same run whether evaluations and bounds are computed in order or back to front on two
+// threads.
+TEST(BeesAlgorithm, Str4IsTheSameRunHoweverTheCallerSplitsTheWork) {
+  const Synthetic problem;
+  const BatchBounder two_threads = [&](std::span<const frame::GridGrasp> grasps, std::span<double> bounds) {
+    auto part = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = end; k-- > begin;) bounds[k] = problem.bound(grasps[k]);
+    };
+    std::thread other(part, grasps.size() / 2, grasps.size());
+    part(0, grasps.size() / 2);
+    other.join();
+  };
+  for (std::uint32_t seed : {3u, 4u}) {
+    const parse::OptimiserSettings s = bees_set7("str4", seed);
+    test::expect_same_result(optimise(problem.frame, problem.grid, s, problem.evaluator(), {}, problem.bounder()),
+                             optimise(problem.frame, problem.grid, s, problem.reversed_two_threads(), {}, two_threads));
+  }
+}
+
 TEST(BeesAlgorithm, RefusesUnusableSettings) {
   const Synthetic problem;
   auto refused = [&](auto change) {
@@ -157,7 +206,41 @@ TEST(BeesAlgorithm, RefusesUnusableSettings) {
   refused([](auto& s) { s.bees.shrink = 0; });
   refused([](auto& s) { s.bees.neighbourhood = 1.5; });
   refused([](auto& s) { s.max_iterations = 0; });
-  refused([](auto& s) { s.strategy = "str4"; });
+  refused([](auto& s) { s.strategy = "str5"; });
+  parse::OptimiserSettings str4 = bees_set7("str4", 1);
+  EXPECT_THROW(optimise(problem.frame, problem.grid, str4, problem.evaluator()), std::invalid_argument);
+}
+
+// A needle: the main basin feasible only within 10 mm and 5° of O, and so steep that the ±0.1%
+// band holds O alone, beside the larger decoy basin. Random scouts rarely land in the needle and
+// Str3's recruits rarely hit O exactly; Str4's scouts and recruits skip what their bounds rule
+// out and its best site searches its grid neighbours exactly. (Measured on seeds 101–150: Str3
+// 5 of 50, Str4 49 — the miss ends on the decoy's best, the needle's bounds below it being too
+// few for the scouts to find.)
+TEST(BeesAlgorithm, Str4FindsANeedleOptimumStr3Misses) {
+  Synthetic problem;
+  problem.slope = 0.05;
+  problem.feasible_mm = 10;
+  problem.feasible_deg = 5;
+  std::map<std::string, int> reached;
+  std::map<std::string, double> evaluations;
+  for (const char* strategy : {"str3", "str4"}) {
+    for (std::uint32_t seed = 101; seed <= 150; ++seed) {
+      parse::OptimiserSettings s = bees_set7(strategy, seed);
+      s.target_cost = Synthetic::kOptimalCost;
+      const OptimiserResult r = optimise(problem.frame, problem.grid, s, problem.evaluator(), {}, problem.bounder());
+      if (r.reached_target) {
+        EXPECT_EQ(r.best, problem.optimum);
+      }
+      reached[strategy] += r.reached_target;
+      evaluations[strategy] += static_cast<double>(r.evaluations);
+    }
+    std::printf("[ needle   ] BA %s: %d/50 reached, mean %.0f distinct evaluations\n", strategy, reached[strategy],
+                evaluations[strategy] / 50);
+  }
+  EXPECT_GE(reached["str4"], 48);
+  EXPECT_LE(reached["str3"], 25);
+  EXPECT_LT(evaluations["str4"], evaluations["str3"]);
 }
 
 }  // namespace

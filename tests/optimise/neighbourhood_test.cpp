@@ -152,7 +152,8 @@ TEST_F(BeesNeighbourhood, PhiWrapsAndThetaFlips) {
 TEST_F(BeesNeighbourhood, ParsesStrategies) {
   EXPECT_EQ(parse_strategy("str1"), Strategy::str1);
   EXPECT_EQ(parse_strategy("str3"), Strategy::str3);
-  EXPECT_THROW(parse_strategy("str4"), std::invalid_argument);
+  EXPECT_EQ(parse_strategy("str4"), Strategy::str4);
+  EXPECT_THROW(parse_strategy("str5"), std::invalid_argument);
 }
 
 TEST_F(BeesNeighbourhood, RandomGraspsCoverTheGridUniformly) {

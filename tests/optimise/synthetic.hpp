@@ -47,6 +47,9 @@ struct Synthetic {
   frame::GridGrasp decoy{S2, 100, 210, 0};      // S2:100:30:0
   static constexpr double kOptimalCost = 10.0;
   double slope = 0.008; ///< cost per mm and per degree away from a basin's best
+  /// The main basin's feasible part: within this many mm and degrees of O (a needle when small);
+  /// the rest of its span (150 mm) violates constraints, more the farther out.
+  double feasible_mm = 150, feasible_deg = 60;
 
   Eigen::Vector3d point(const frame::GridGrasp& g) const {
     return frame.point_on(g.section, grid.len_mm(g) / 1000.0) * 1000.0;
@@ -64,7 +67,7 @@ struct Synthetic {
     const bool decoy_span = g.section == S1 || g.section == S2;
     const double decoy_mm = (point(g) - point(decoy)).norm();
     const double decoy_phi = phi_gap(phi, grid.phi_deg(decoy));
-    if (main_mm <= 150 && main_phi <= 60) {
+    if (main_mm <= feasible_mm && main_phi <= feasible_deg) {
       s.constraint_cost = 0;
       s.total = 10.0 + slope * (main_mm + main_phi) + (g.theta_index == 1 ? 0.0 : 0.5);
     } else if (decoy_span && decoy_phi <= 90) {
@@ -72,12 +75,42 @@ struct Synthetic {
       s.total = 10.5 + slope * (decoy_mm + decoy_phi) + (g.theta_index == 0 ? 0.0 : 0.5);
     } else {
       int cc = 0;
-      if (main_mm <= 150) cc = 1 + static_cast<int>((main_phi - 60) / 30);
-      else if (decoy_span) cc = 1 + static_cast<int>((decoy_phi - 90) / 30);
-      else cc = 4 + static_cast<int>((main_mm - 150) / 50);
+      if (main_mm <= 150) {
+        cc = 1 + static_cast<int>((std::max(main_mm - feasible_mm, 0.0) + std::max(main_phi - feasible_deg, 0.0)) / 30);
+      } else if (decoy_span) {
+        cc = 1 + static_cast<int>((decoy_phi - 90) / 30);
+      } else {
+        cc = 4 + static_cast<int>((main_mm - 150) / 50);
+      }
       s.constraint_cost = std::min(cc, 22);
     }
     return s;
+  }
+
+  /// A lower bound in the manner of evaluate::lower_bound: a basin's cost formula wherever the
+  /// grasp lies within the basin's span (as the IK-only path cost, collision-free or not) — the
+  /// lower of the two where both apply — less a slack of 0 to 0.016 that varies from grasp to
+  /// grasp; kInfinityCost elsewhere (out of reach). Never above a feasible grasp's total.
+  double bound(const frame::GridGrasp& g) const {
+    const double phi = grid.phi_deg(g);
+    const double main_mm = (point(g) - point(optimum)).norm();
+    double b = evaluate::GraspScore::kInfinityCost;
+    if (main_mm <= 150) {
+      b = 10.0 + slope * (main_mm + phi_gap(phi, grid.phi_deg(optimum))) + (g.theta_index == 1 ? 0.0 : 0.5);
+    }
+    if (g.section == S1 || g.section == S2) {
+      b = std::min(b, 10.5 + slope * ((point(g) - point(decoy)).norm() + phi_gap(phi, grid.phi_deg(decoy))) +
+                          (g.theta_index == 0 ? 0.0 : 0.5));
+    }
+    return b < evaluate::GraspScore::kInfinityCost ? b - 0.004 * static_cast<double>(grid.index_of(g) % 5) : b;
+  }
+
+  /// A BatchBounder of bound(); counts the grasps it bounds in `bounded`.
+  BatchBounder bounder(std::uint64_t* bounded = nullptr) const {
+    return [this, bounded](std::span<const frame::GridGrasp> grasps, std::span<double> bounds) {
+      for (std::size_t i = 0; i < grasps.size(); ++i) bounds[i] = bound(grasps[i]);
+      if (bounded) *bounded += grasps.size();
+    };
   }
 
   /// A BatchEvaluator that records every grasp it is sent.

@@ -36,6 +36,8 @@ class BestGrasp {
     index_ = index;
     score_ = score;
   }
+  /// cutoff_beating() of the best so far: kInfinityCost before a feasible grasp is found.
+  double cutoff() const noexcept { return have_ ? cutoff_beating(score_) : evaluate::GraspScore::kInfinityCost; }
   bool reaches(const std::optional<double>& target_cost) const noexcept {
     return have_ && target_cost && reaches_target(score_, *target_cost);
   }
@@ -66,8 +68,8 @@ class BestGrasp {
 class Run {
  public:
   Run(const frame::GraspGrid& grid, const parse::OptimiserSettings& settings,
-      const BatchEvaluator& evaluate, const GenerationObserver& observer)
-      : grid_(grid), settings_(settings), evaluate_(evaluate), observer_(observer) {}
+      const BatchEvaluator& evaluate, const GenerationObserver& observer, const BatchBounder& bound = {})
+      : grid_(grid), settings_(settings), evaluate_(evaluate), observer_(observer), bound_(bound) {}
 
   /// Scores one iteration's generated grasps: the unseen ones (each once, with the largest of
   /// their cutoffs) go to the evaluator in a single batch, the rest come from the memo. Ends
@@ -79,6 +81,13 @@ class Run {
   /// True once max_iterations iterations have run or the target has been reached.
   bool done() const noexcept;
   int iteration() const noexcept { return iteration_; }
+  const BestGrasp& best() const noexcept { return best_; }
+  /// Whether grid grasp `index` has been sent to the evaluator in this run.
+  bool scored(std::uint64_t index) const noexcept { return memo_.contains(index); }
+
+  /// The lower bounds of `grasps` (parallel to them), from the BatchBounder: those not bounded
+  /// before in this run go to it in one call, each once, in order of first appearance.
+  std::vector<double> bounds(std::span<const frame::GridGrasp> grasps);
 
   OptimiserResult result() &&;
 
@@ -87,7 +96,9 @@ class Run {
   const parse::OptimiserSettings& settings_;
   const BatchEvaluator& evaluate_;
   const GenerationObserver& observer_;
+  const BatchBounder& bound_;
   std::unordered_map<std::uint64_t, evaluate::GraspScore> memo_;
+  std::unordered_map<std::uint64_t, double> bound_memo_;
   int iteration_ = 0;
   std::uint64_t generated_ = 0;
   bool reached_target_ = false;
