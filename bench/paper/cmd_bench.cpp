@@ -20,6 +20,7 @@ void add_bench_command(CLI::App& app, const std::string& command_line) {
       ->add_option("--pipes", options->pipes,
                    "pipes, each ORDERS/NAME.yaml with a known optimum (default pipe1,pipe2,pipe3)")
       ->delimiter(',');
+  paper->add_option("--first-seed", options->first_seed, "the first run's seed: seeds FIRST..FIRST+N-1 (default 1)");
   paper->add_option("--out", options->out, "output directory (default out/bench-paper)");
   paper->add_option("--jobs", options->jobs, "runs at once, each single-threaded (default 2)");
   paper->add_option("--orders", options->orders, "directory of the pipes' orders (default jobs)");

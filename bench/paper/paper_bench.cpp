@@ -15,6 +15,7 @@
 #include <exception>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -235,6 +236,7 @@ RunRecord run_protocol(const Configuration& c, const PipeCase& pipe, std::uint32
   r.seed = seed;
   r.evaluations = result.evaluations;
   r.generated = result.generated;
+  r.bounds = result.bounds;
   r.iterations = result.iterations;
   r.success = optimise::reaches_target(result.score, pipe.optimum_total);
   r.feasible = result.score.feasible();
@@ -308,6 +310,10 @@ void run_paper_bench(const PaperBenchOptions& options) {
 
   // Everything is checked before anything is run or written.
   if (options.runs < 1) throw option_error("--runs", "must be at least 1, got " + std::to_string(options.runs));
+  if (options.first_seed < 1 || options.first_seed > std::numeric_limits<std::uint32_t>::max() - static_cast<std::uint32_t>(options.runs)) {
+    throw option_error("--first-seed", "must be at least 1 and leave room for --runs seeds, got " +
+                                           std::to_string(options.first_seed));
+  }
   if (options.jobs < 1) throw option_error("--jobs", "must be at least 1, got " + std::to_string(options.jobs));
   if (options.pipes.empty()) throw option_error("--pipes", "name at least one pipe");
   for (const auto& a : options.algorithms) {
@@ -373,7 +379,7 @@ void run_paper_bench(const PaperBenchOptions& options) {
       const std::size_t group = i / runs;
       const std::size_t c = configurations[group / pipes], p = group % pipes;
       RunRecord record = run_protocol(results.configurations[c], results.pipes[p],
-                                      static_cast<std::uint32_t>(i % runs + 1), build_seconds);
+                                      static_cast<std::uint32_t>(options.first_seed + i % runs), build_seconds);
       record.configuration = c;
       record.pipe = p;
       results.runs[first + i] = record;
@@ -410,7 +416,7 @@ void run_paper_bench(const PaperBenchOptions& options) {
       const std::size_t p = group / 2;
       const bool single = group % 2 == 1;
       SingleIkRun run =
-          run_single_ik(results.pipes[p], single, static_cast<std::uint32_t>(i % runs + 1), build_seconds);
+          run_single_ik(results.pipes[p], single, static_cast<std::uint32_t>(options.first_seed + i % runs), build_seconds);
       run.pipe = p;
       results.single_ik[i] = std::move(run);
       progress.finished(group, [&] {

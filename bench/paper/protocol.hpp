@@ -3,7 +3,8 @@
 // same protocol for four pagmo2 peer algorithms — what is measured, and the records. Running
 // it is paper_bench.hpp, writing its tables and figures report.hpp.
 //
-// Protocol (§6.1). Every configuration runs `runs` times on every pipe, with seeds 1 … runs:
+// Protocol (§6.1). Every configuration runs `runs` times on every pipe, with seeds 1 … runs
+// (--first-seed moves them, to check a configuration on seeds it was not tuned on):
 //  - BA with each of the nine hyperparameter sets of Table 5 and each local search strategy
 //    Str1, Str2, Str3;
 //  - GA with population 34, 51, 102 × mutation rate 0.2, 0.3, 0.4 (sets 1–9, population-major);
@@ -42,6 +43,7 @@ namespace pipegrasp::cli::bench {
 
 struct PaperBenchOptions {
   int runs = 50;
+  std::uint32_t first_seed = 1;  ///< the runs' seeds are first_seed … first_seed + runs − 1
   std::vector<std::string> pipes{"pipe1", "pipe2", "pipe3"};
   std::filesystem::path out = "out/bench-paper";
   int jobs = 2;
@@ -50,7 +52,7 @@ struct PaperBenchOptions {
   std::string root;                       ///< --root for the orders, as `run` has it
   // Subsets, for quick trials; empty means all.
   std::vector<std::string> algorithms;  ///< bees ga pso pagmo-pso pagmo-sga pagmo-abc pagmo-de
-  std::vector<std::string> strategies;  ///< str1 str2 str3 (bees)
+  std::vector<std::string> strategies;  ///< str1 str2 str3 str4 (bees)
   std::vector<int> sets;                ///< set numbers (1–9; peers 1–3)
   bool single_ik = true;                ///< run the §6.2.4 experiment
   std::string command_line;             ///< as typed, for machine.md
@@ -99,6 +101,7 @@ struct RunRecord {
   std::uint32_t seed = 0;
   std::uint64_t evaluations = 0;  ///< distinct grasps evaluated
   std::uint64_t generated = 0;    ///< grasps generated (fitness calls), repeats included
+  std::uint64_t bounds = 0;       ///< lower bounds computed (BA Str4; not evaluations)
   int iterations = 0;
   double seconds = 0;  ///< wall time of the search
   bool success = false;

@@ -330,7 +330,7 @@ std::string pipe_list(const BenchResults& r) {
 }
 
 bool like_for_like(const BenchResults& r) {
-  return r.options.runs == 50 && r.pipes.size() == 3 && r.pipes[0].name == "pipe1" && r.pipes[1].name == "pipe2" &&
+  return r.options.runs == 50 && r.options.first_seed == 1 && r.pipes.size() == 3 && r.pipes[0].name == "pipe1" && r.pipes[1].name == "pipe2" &&
          r.pipes[2].name == "pipe3";
 }
 
@@ -483,12 +483,12 @@ std::string proc_field(const char* file, const std::string& field) {
 
 std::string runs_csv(const BenchResults& r) {
   std::ostringstream csv;
-  csv << "algorithm,strategy,set,params,pipe,seed,evaluations,generated,iterations,seconds,success,best_total,"
+  csv << "algorithm,strategy,set,params,pipe,seed,evaluations,generated,bounds,iterations,seconds,success,best_total,"
          "best_constraint_cost,best_grasp\n";
   for (const RunRecord& run : r.runs) {
     const Configuration& c = r.configurations[run.configuration];
     csv << c.algorithm << ',' << c.strategy << ',' << c.set << ',' << c.params << ',' << r.pipes[run.pipe].name << ','
-        << run.seed << ',' << run.evaluations << ',' << run.generated << ',' << run.iterations << ','
+        << run.seed << ',' << run.evaluations << ',' << run.generated << ',' << run.bounds << ',' << run.iterations << ','
         << printf_string("%.6f", run.seconds) << ',' << (run.success ? 1 : 0) << ','
         << (run.feasible ? exact(run.best_total) : "") << ',' << run.best_constraint_cost << ',' << run.best_grasp
         << '\n';
@@ -518,8 +518,8 @@ std::string tables_markdown(const BenchResults& r) {
   std::ostringstream md;
   md << "# Paper benchmark\n\n"
      << "Zhang & Saadat 2022, §6: the protocol of §6.1 run by `pipegrasp bench paper` on " << pipe_list(r) << " with "
-     << count_of(static_cast<std::size_t>(r.options.runs), "seeded run") << " per configuration (seeds 1–"
-     << r.options.runs
+     << count_of(static_cast<std::size_t>(r.options.runs), "seeded run") << " per configuration (seeds "
+     << r.options.first_seed << "–" << r.options.first_seed + static_cast<std::uint32_t>(r.options.runs) - 1
      << "). Machine, date, command and commit: [machine.md](machine.md); every run: [runs.csv](runs.csv).\n\n"
      << "A run succeeds when its best grasp reaches the pipe's certified optimum within ±0.1% "
      << "(`jobs/benchmark/known_optima.yaml`, found by the exhaustive search); it stops there or after generating "
@@ -530,7 +530,7 @@ std::string tables_markdown(const BenchResults& r) {
      << "trajectories and optima, so only the relations between the columns compare directly.\n\n";
   if (!like_for_like(r)) {
     md << "> This run covers " << pipe_list(r) << " with " << runs_text(r.options.runs)
-       << " per configuration, not the paper's three pipes with 50 runs: its sums and rates are not "
+       << " per configuration (seeds from " << r.options.first_seed << "), not the paper's three pipes with 50 runs: its sums and rates are not "
           "comparable with the paper's rows.\n\n";
   }
   md << "The columns `pagmo-*` are pagmo2's `pso`, `sga`, `bee_colony` (Karaboga's ABC) and `de` with their default "

@@ -60,10 +60,11 @@ bool may_beat(double bound, double cutoff) noexcept {
 // the scouts follow the last site's recruits). Every grasp is new to the run and to the
 // iteration, and its lower bound says it may beat its incumbent: a recruit its site, a scout
 // the best grasp so far.
-//  - The best site, when elite and feasible, first takes its grid neighbours one step away in
-//    len and φ, either θ (Str3's moves, so across a node too), lowest bound first: every one
-//    that may beat it is evaluated within an iteration or two, so a site that stops moving sits
-//    on a local optimum of the grid, not a step beside it.
+//  - The best site, when elite and feasible, fills up to half its slots from its 17 grid
+//    neighbours one step away in len and φ, either θ (Str3's moves, so across a node too),
+//    lowest bound first: every one that may beat it is evaluated within a few iterations, so a
+//    site that stops moving sits on a local optimum of the grid, not a step beside it. The other
+//    half keeps drawing farther afield, so that a long descent is not taken one step at a time.
 //  - The other recruit slots draw Str3 recruits, each slot again while its draw cannot matter,
 //    at most kRecruitDraws times; a slot still empty goes to the scouts.
 //  - Scouts are random grasps, each slot drawn again likewise at most kScoutDraws times; any
@@ -106,8 +107,9 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
       if (bounds[x] != bounds[y]) return bounds[x] < bounds[y];
       return grid.index_of(ring[x]) < grid.index_of(ring[y]);
     });
+    const std::size_t ring_slots = (wanted[0] + 1) / 2;
     for (std::size_t i : order) {
-      if (chosen[0].size() == wanted[0] || !may_beat(bounds[i], cutoff[0]) || !fresh(ring[i])) continue;
+      if (chosen[0].size() == ring_slots || !may_beat(bounds[i], cutoff[0]) || !fresh(ring[i])) continue;
       taken.insert(grid.index_of(ring[i]));
       chosen[0].push_back(ring[i]);
     }

@@ -1,6 +1,7 @@
 #pragma once
 // The metaheuristic optimisers of the paper (§5, §6.1): the Bees Algorithm with the local
-// search strategies Str1, Str2 and Str3, a genetic algorithm and particle swarm optimisation.
+// search strategies Str1, Str2 and Str3 (and pipegrasp's Str4, steered by lower bounds), a
+// genetic algorithm and particle swarm optimisation.
 // They search the discrete grasp grid (frame::GraspGrid) and compare grasps by Deb's rules
 // (evaluate::better). The exhaustive search lives elsewhere.
 //
@@ -130,6 +131,13 @@ OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& 
 ///    stlim non-improving iterations the site is abandoned: dropped from the population, its
 ///    place taken by random scouts. A new site starts with neighbourhood `neighbourhood`.
 ///  - Neighbourhoods: see neighbourhood_size and apply_move in optimise/neighbourhood.hpp.
+///  - Str4 (pipegrasp's, not the paper's) keeps all of this and Str3's moves, but generates only
+///    grasps new to the run whose lower bound (`bound`) says they may matter: a recruit must be
+///    able to beat its site, a scout the best grasp so far (before a feasible one is found: reach
+///    every waypoint). A slot is drawn again while it cannot, a bounded number of times (bees.cpp).
+///    The best site first takes its grid neighbours one step away, lowest bound first, so it ends
+///    on a local optimum of the grid. Recruit slots left empty become scouts, and scout slots
+///    left empty take random grasps, so that every iteration still generates ns grasps.
 OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
                          const GenerationObserver& observer = {}, const BatchBounder& bound = {});
