@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -169,6 +170,42 @@ TEST_F(BenchPaper, BeesStr3Set7ReachesTheCertifiedOptimumOfEveryPipeOnSeedsOneTo
   }
 }
 
+// Str4 away from what it was tuned on: two nightly orders of other robots and cells, whose
+// optima the exhaustive search certified (jobs/benchmark/held_out_optima.yaml), on seeds 101–110
+// with set No. 7. Str4 reaches each optimum on every seed, with fewer evaluations than Str3.
+TEST_F(BenchPaper, BeesStr4ReachesTheHeldOutOptimaOnSeedsItWasNotTunedOn) {
+  const std::string source(PIPEGRASP_SOURCE_DIR);
+  ASSERT_EQ(pipegrasp("bench paper --runs 10 --first-seed 101 --sets 7 --strategies str3,str4 --algorithms bees "
+                      "--no-single-ik --jobs 2 --out out --pipes elbow-kr6-bench,pipe1-kuka --orders '" + source +
+                      "/jobs/nightly' --optima '" + source + "/jobs/benchmark/held_out_optima.yaml'"),
+            0)
+      << stderr_text();
+  const auto rows = csv_rows(read_file(work_ / "out" / "runs.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 10);
+  const auto column = [&](const std::string& name) {
+    const auto& header = rows.front();
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t strategy = column("strategy"), pipe = column("pipe"), seed = column("seed"),
+                    success = column("success"), evaluations = column("evaluations"), bounds = column("bounds"),
+                    best = column("best_grasp");
+  std::map<std::string, double> spent;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& row = rows[r];
+    EXPECT_GE(std::stoi(row.at(seed)), 101);
+    spent[row.at(strategy) + " " + row.at(pipe)] += std::stod(row.at(evaluations));
+    if (row.at(strategy) != "str4") {
+      EXPECT_EQ(row.at(bounds), "0");
+      continue;
+    }
+    EXPECT_GT(std::stoi(row.at(bounds)), 0);
+    EXPECT_EQ(row.at(success), "1") << row.at(pipe) << " seed " << row.at(seed) << ": best " << row.at(best);
+  }
+  for (const char* name : {"elbow-kr6-bench", "pipe1-kuka"}) {
+    EXPECT_LT(spent[std::string("str4 ") + name], spent[std::string("str3 ") + name]) << name;
+  }
+}
+
 TEST_F(BenchPaper, BadArgumentsExitTwoAndWriteNothing) {
   std::ofstream(work_ / "blocked") << "a file where the output directory's parent should be\n";
   const std::string orders = " --orders '" + std::string(PIPEGRASP_SOURCE_DIR) + "/jobs'";
@@ -179,7 +216,8 @@ TEST_F(BenchPaper, BadArgumentsExitTwoAndWriteNothing) {
       {"--pipes pipe1,pipe1", "--pipes"},
       {"--sets 10 --pipes pipe1", "--sets"},
       {"--algorithms bees,annealing --pipes pipe1", "annealing"},
-      {"--strategies str4 --pipes pipe1", "str4"},
+      {"--strategies str5 --pipes pipe1", "str5"},
+      {"--first-seed 0 --pipes pipe1", "--first-seed"},
       {"--runs many", "--runs"},
       {"--runs 1 --pipes pipe1 --sets 7 --strategies str3 --algorithms bees --out blocked/out", "--out"},
   };

@@ -76,6 +76,18 @@ TEST_F(Run, BeesIsDeterministicAndIndependentOfThreads) {
   EXPECT_NE(a["trace"], result("d")["trace"]);
 }
 
+// Str4 through `run`: its bounds come from the run's evaluation threads, and the run is the same
+// on one thread or two, warm cache or cold.
+TEST_F(Run, BeesStr4IsDeterministicAndIndependentOfThreads) {
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --strategy str4 --out a --threads 1"), 0) << read_file(work_ / "stderr.txt");
+  ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --strategy str4 --out b --threads 2"), 0);
+  const nlohmann::json a = result("a");
+  EXPECT_EQ(a, result("b"));
+  EXPECT_EQ(a["strategy"], "str4");
+  EXPECT_EQ(a["status"], "best_found");
+  EXPECT_LE(a["evaluations"].get<int>(), 4 * 34);
+}
+
 TEST_F(Run, ExhaustiveCertifiesTheBestOfTheGrid) {
   ASSERT_EQ(pipegrasp("run jobs/coarse.yaml --algo exhaustive --out x --survey"), 0) << read_file(work_ / "stderr.txt");
   const nlohmann::json x = result("x");
