@@ -2,7 +2,6 @@
 // documented at run_bees in optimiser.hpp and in neighbourhood.hpp.
 
 #include <algorithm>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <unordered_set>
@@ -84,7 +83,6 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
   std::vector<std::vector<frame::GridGrasp>> chosen(sites.size() + 1);
   std::vector<std::size_t> wanted(sites.size() + 1, 0);
   std::vector<double> cutoff(sites.size() + 1, run.best().cutoff());
-  std::size_t recruits = 0;
   for (std::size_t s = 0; s < sites.size(); ++s) {
     wanted[s] = static_cast<std::size_t>(static_cast<int>(s) < b.ne ? b.nre : b.nrb);
     cutoff[s] = detail::cutoff_beating(sites[s].score);
@@ -138,6 +136,7 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
     }
   };
   draw_rounds(0, scouts, kRecruitDraws);
+  std::size_t recruits = 0;
   for (std::size_t s = 0; s < scouts; ++s) recruits += chosen[s].size();
   wanted[scouts] = static_cast<std::size_t>(b.ns) - recruits;
   draw_rounds(scouts, scouts + 1, kScoutDraws);

@@ -135,8 +135,8 @@ OptimiserResult optimise(const frame::PipeFrame& frame, const frame::GraspGrid& 
 ///    grasps new to the run whose lower bound (`bound`) says they may matter: a recruit must be
 ///    able to beat its site, a scout the best grasp so far (before a feasible one is found: reach
 ///    every waypoint). A slot is drawn again while it cannot, a bounded number of times (bees.cpp).
-///    The best site first takes its grid neighbours one step away, lowest bound first, so it ends
-///    on a local optimum of the grid. Recruit slots left empty become scouts, and scout slots
+///    The best site fills up to half its recruits from its grid neighbours one step away, lowest
+///    bound first, so that it ends on a local optimum of the grid. Recruit slots left empty become scouts, and scout slots
 ///    left empty take random grasps, so that every iteration still generates ns grasps.
 OptimiserResult run_bees(const frame::PipeFrame& frame, const frame::GraspGrid& grid,
                          const parse::OptimiserSettings& settings, const BatchEvaluator& evaluate,
