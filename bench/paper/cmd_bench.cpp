@@ -20,6 +20,7 @@ void add_bench_command(CLI::App& app, const std::string& command_line) {
       ->add_option("--pipes", options->pipes,
                    "pipes, each ORDERS/NAME.yaml with a known optimum (default pipe1,pipe2,pipe3)")
       ->delimiter(',');
+  paper->add_option("--first-seed", options->first_seed, "the first run's seed: seeds FIRST..FIRST+N-1 (default 1)");
   paper->add_option("--out", options->out, "output directory (default out/bench-paper)");
   paper->add_option("--jobs", options->jobs, "runs at once, each single-threaded (default 2)");
   paper->add_option("--orders", options->orders, "directory of the pipes' orders (default jobs)");
@@ -31,7 +32,7 @@ void add_bench_command(CLI::App& app, const std::string& command_line) {
                    "bees, ga, pso, pagmo-pso, pagmo-sga, pagmo-abc, pagmo-de (comma-separated)")
       ->delimiter(',')
       ->group(subsets);
-  paper->add_option("--strategies", options->strategies, "BA strategies str1, str2, str3 (comma-separated)")
+  paper->add_option("--strategies", options->strategies, "BA strategies str1, str2, str3, str4 (comma-separated)")
       ->delimiter(',')
       ->group(subsets);
   paper->add_option("--sets", options->sets, "hyperparameter sets 1-9 (peers: 1-3 = population 34, 51, 102)")
