@@ -111,6 +111,14 @@ struct EvaluationWorkspace::State {
   bool feasible = false;
   bool approach_failed = false;
   std::size_t last_unreachable = 0;                // lower_bound: the waypoint that failed last
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  // A waypoint's IK solutions solved ahead of the others (the bound tries the last unreachable
+  // waypoint first), for the next solve_all_ik to take instead of solving them again.
+  struct PresolvedLayer {
+    std::size_t waypoint = kNone;
+    std::vector<kinematics::Joints> vertices;
+    std::vector<kinematics::SolutionTurns> turns;
+  } presolved;
   LayeredPathWorkspace path_workspace;
   WrappedPathWorkspace wrapped_workspace;
   kinematics::Jacobian jacobian;
@@ -240,11 +248,9 @@ Evaluation infeasible(int constraint_cost, GraspReport* report) {
   return result;
 }
 
-void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
-  const Problem& p = *s.problem;
-  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
-  s.collision.attach_pipe(grasp_pose.inverse(), g.section);
-  const auto& trajectory = p.trajectory();
+// T_e,i of every waypoint and the directions of travel u_i.
+void fill_tcp_poses(State& s, const Eigen::Isometry3d& grasp_pose, GraspReport* report) {
+  const auto& trajectory = s.problem->trajectory();
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     s.tcp[i] = trajectory[i] * grasp_pose;
     s.direction[i] = Eigen::Vector3d::Zero();
@@ -257,6 +263,14 @@ void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
       report->waypoints[i].tcp_pose = s.tcp[i];
     }
   }
+}
+
+// The poses, and the pipe in the gripper for the collision checks.
+void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
+  const Problem& p = *s.problem;
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
+  s.collision.attach_pipe(grasp_pose.inverse(), g.section);
+  fill_tcp_poses(s, grasp_pose, report);
 }
 
 Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost,
@@ -419,16 +433,23 @@ int solve_all_ik(State& s, bool stop_at_unreachable = false) {
   s.vertex_turns.clear();
   for (std::size_t i = 0; i < n; ++i) {
     s.layer_begin[i] = static_cast<int>(s.vertices.size());
-    solve_waypoint_ik(s, i);
+    if (i == s.presolved.waypoint) {
+      s.vertices.insert(s.vertices.end(), s.presolved.vertices.begin(), s.presolved.vertices.end());
+      s.vertex_turns.insert(s.vertex_turns.end(), s.presolved.turns.begin(), s.presolved.turns.end());
+    } else {
+      solve_waypoint_ik(s, i);
+    }
     if (s.layer_begin[i] == static_cast<int>(s.vertices.size())) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
       if (stop_at_unreachable) {
         s.last_unreachable = i;
+        s.presolved.waypoint = State::kNone;
         return cost;
       }
     }
   }
+  s.presolved.waypoint = State::kNone;
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
   s.wrapped.reset(std::span<const int>(s.layer_begin.data(), n + 1), s.vertices, s.vertex_turns);
   return cost;
@@ -584,16 +605,23 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
 
 // The IK graph of every solution of grasp g, for a bound; false when the gripper does not fit
 // or a waypoint is out of reach. Most of a grid is out of reach, and neighbouring grasps mostly
-// fail at the same waypoint: the one that failed last is tried first, and the first failure
-// ends the bound.
+// fail at the same waypoint: the one that failed last is tried first, with only its own pose
+// computed, and the first failure ends the bound. A bound checks no collisions, so the pipe is
+// not attached to the gripper.
 bool solve_ik_graph_for_bound(State& s, const frame::GridGrasp& g) {
   const Problem& problem = *s.problem;
   if (!problem.gripper_fits(g.section)) return false;
-  fill_poses(s, g, nullptr);
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
+  const std::size_t first = s.last_unreachable;
+  s.tcp[first] = problem.trajectory()[first] * grasp_pose;
   s.vertices.clear();
   s.vertex_turns.clear();
-  solve_waypoint_ik(s, s.last_unreachable);
+  solve_waypoint_ik(s, first);
   if (s.vertices.empty()) return false;
+  fill_tcp_poses(s, grasp_pose, nullptr);
+  s.presolved.vertices.swap(s.vertices);
+  s.presolved.turns.swap(s.vertex_turns);
+  s.presolved.waypoint = first;
   return solve_all_ik(s, true) == 0;
 }
 
