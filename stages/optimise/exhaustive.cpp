@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <span>
 
 #include "optimise/detail/parallel_for.hpp"
 
@@ -74,8 +75,10 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
   const frame::GraspGrid& grid = problem.grid();
   ExhaustiveResult result;
   result.grid_size = grid.size();
+  // One workspace per thread for both phases: a workspace is built once, not per block.
+  std::vector<EvaluationWorkspace> pool = detail::workspaces(problem, settings.threads);
   std::vector<double> bounds(grid.size());
-  parallel_for(problem, settings.threads, grid.size(), [&](EvaluationWorkspace& ws, std::size_t i) {
+  parallel_for(std::span(pool), grid.size(), [&](EvaluationWorkspace& ws, std::size_t i) {
     bounds[i] = evaluate::lower_bound(problem, ws, grid.at(i));
   });
   std::vector<std::uint64_t> order;
@@ -100,7 +103,7 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
     evaluate::EvaluationOptions options;
     options.cutoff = limit < GraspScore::kInfinityCost ? std::nextafter(limit, GraspScore::kInfinityCost) : limit;
     options.feasibility_only = true;  // an infeasible grasp's Cost(C) is never used here
-    parallel_for(problem, settings.threads, count, [&](EvaluationWorkspace& ws, std::size_t k) {
+    parallel_for(std::span(pool), count, [&](EvaluationWorkspace& ws, std::size_t k) {
       const std::uint64_t index = order[start + k];
       if (bounds[index] > limit) return;  // left default: not evaluated
       block_results[k] = evaluate::evaluate(problem, ws, grid.at(index), options);

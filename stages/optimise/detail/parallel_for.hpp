@@ -15,11 +15,13 @@ namespace pipegrasp::optimise::detail {
 
 /// Runs body(workspace, i) for i in [0, count) on one thread per workspace, thread t with
 /// workspaces[t]; items are handed out in chunks from a shared counter. Outputs must be written
-/// per item, so the result does not depend on which thread ran which item.
+/// per item, so the result does not depend on which thread ran which item. A small batch (the
+/// exhaustive search's blocks of 64 evaluations) goes item by item, so that the threads finish
+/// it together: the next batch waits for the last of them.
 template <typename Body>
 void parallel_for(std::span<evaluate::EvaluationWorkspace> workspaces, std::size_t count, Body&& body) {
   constexpr std::size_t kChunk = 256;
-  const std::size_t chunk = std::clamp<std::size_t>(count / (4 * workspaces.size()), 1, kChunk);
+  const std::size_t chunk = std::clamp<std::size_t>(count / (64 * workspaces.size()), 1, kChunk);
   std::atomic<std::size_t> next{0};
   auto worker = [&](evaluate::EvaluationWorkspace& workspace) {
     for (std::size_t start; (start = next.fetch_add(chunk)) < count;) {
