@@ -550,6 +550,13 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
     if (cost > 0) return infeasible(cost, report);
   }
 
+  if (options.check_vertices_first) {
+    for (std::size_t i = 0; i < n; ++i) {
+      bool any = false;
+      for (int v = 0; v < graph.width(i); ++v) any = graph.vertex_passes(i, v, vertex_check) || any;
+      if (!any && options.feasibility_only && !report) return infeasible(1, report);
+    }
+  }
   compute_vertex_costs(s);
   std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
 

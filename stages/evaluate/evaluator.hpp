@@ -214,6 +214,13 @@ struct EvaluationOptions {
   /// returned as soon as that is known, with a constraint cost of at least 1 that need not be
   /// its Cost(C) (its violations are not counted), and last_detail() is then incomplete.
   bool feasibility_only = false;
+  /// Checks every vertex (each analytic branch once) before the first path search, instead of
+  /// only those on candidate paths. The outcome is the same (the path found is the cheapest
+  /// through passing vertices and edges, ties included, whichever elements were checked), but
+  /// fewer searches run where vertices fail; with feasibility_only a waypoint without a free
+  /// solution ends the evaluation before any search. The searches see other graphs, so with a
+  /// finite cutoff whether the evaluation stops at the cutoff may differ.
+  bool check_vertices_first = false;
 };
 
 namespace detail {

@@ -103,6 +103,12 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
     evaluate::EvaluationOptions options;
     options.cutoff = limit < GraspScore::kInfinityCost ? std::nextafter(limit, GraspScore::kInfinityCost) : limit;
     options.feasibility_only = true;  // an infeasible grasp's Cost(C) is never used here
+    // Until a feasible grasp is found there is no cutoff, and an evaluation's outcome does not
+    // depend on what it checks first: checking every vertex first leaves every result and count
+    // as they are and saves the searches that failing vertices found one by one would repeat
+    // (on Pipe3 the first 55,000 grasps in bound order are infeasible). With a cutoff it could
+    // change which evaluations the cutoff stops, so it is not used there.
+    options.check_vertices_first = limit == GraspScore::kInfinityCost;
     parallel_for(std::span(pool), count, [&](EvaluationWorkspace& ws, std::size_t k) {
       const std::uint64_t index = order[start + k];
       if (bounds[index] > limit) return;  // left default: not evaluated
