@@ -11,7 +11,9 @@
 // smallest bound does. So every grasp within near_optimum of the optimum is evaluated in full
 // and listed. Phase 2 (and the survey) only asks whether a grasp is feasible and its total: an
 // infeasible grasp's evaluation ends as soon as no collision-free path is left, without
-// counting its violations (EvaluationOptions::feasibility_only).
+// counting its violations (EvaluationOptions::feasibility_only). Before the first feasible grasp
+// there is no cutoff and the evaluations check every vertex first
+// (EvaluationOptions::check_vertices_first), which changes no outcome and so no count.
 //
 // Determinism: blocks are fixed slices of the bound order, every grasp of a block is evaluated
 // with the incumbent from the block's start, and results merge in grid order — so the result
