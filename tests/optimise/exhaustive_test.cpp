@@ -16,17 +16,10 @@
 namespace pipegrasp::optimise {
 namespace {
 
-test::Pipe1Problem coarse_pipe1() {
-  return test::Pipe1Problem([](evaluate::ProblemSettings& s) {
-    s.grid.len_step_mm = 10;
-    s.grid.phi_step_deg = 10;
-  });
-}
-
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 TEST(Exhaustive, FindsTheOptimumOfEveryGraspWithTheSameCountsOnAnyThreads) {
-  const test::Pipe1Problem coarse = coarse_pipe1();
+  const test::Pipe1Problem coarse = test::coarse_pipe1();
   const evaluate::Problem& problem = coarse.problem();
   evaluate::EvaluationWorkspace workspace(problem);
   double best = evaluate::GraspScore::kInfinityCost;
@@ -70,7 +63,7 @@ TEST(Exhaustive, FindsTheOptimumOfEveryGraspWithTheSameCountsOnAnyThreads) {
 // Every reachable grasp evaluated with and without check_vertices_first, for feasibility only
 // and in full: the same score to the bit and, when feasible, the same path.
 TEST(Exhaustive, CheckingVerticesFirstChangesNoEvaluation) {
-  const test::Pipe1Problem coarse = coarse_pipe1();
+  const test::Pipe1Problem coarse = test::coarse_pipe1();
   const evaluate::Problem& problem = coarse.problem();
   evaluate::EvaluationWorkspace lazy(problem), eager(problem);
   int feasible = 0, infeasible = 0;

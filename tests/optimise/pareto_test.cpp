@@ -16,14 +16,6 @@ namespace {
 
 using evaluate::ObjectiveVector;
 
-// Pipe1 on a 10 mm × 10° grid.
-test::Pipe1Problem coarse_pipe1() {
-  return test::Pipe1Problem([](evaluate::ProblemSettings& s) {
-    s.grid.len_step_mm = 10;
-    s.grid.phi_step_deg = 10;
-  });
-}
-
 // Every grasp's evaluation, in grid order.
 std::vector<evaluate::GraspScore> evaluate_every_grasp(const evaluate::Problem& problem) {
   evaluate::EvaluationWorkspace workspace(problem);
@@ -56,7 +48,7 @@ TEST(Dominance, IsStrictAndExact) {
 }
 
 TEST(ParetoFront, EqualsTheBruteForceOverEveryGrasp) {
-  const test::Pipe1Problem coarse = coarse_pipe1();
+  const test::Pipe1Problem coarse = test::coarse_pipe1();
   const evaluate::Problem& problem = coarse.problem();
   const frame::GraspGrid& grid = problem.grid();
   const std::vector<evaluate::GraspScore> scores = evaluate_every_grasp(problem);

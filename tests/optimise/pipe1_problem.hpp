@@ -39,4 +39,12 @@ class Pipe1Problem {
   evaluate::Problem problem_;
 };
 
+/// Pipe1 on a 10 mm × 10° grid (9,432 grasps).
+inline Pipe1Problem coarse_pipe1() {
+  return Pipe1Problem([](evaluate::ProblemSettings& s) {
+    s.grid.len_step_mm = 10;
+    s.grid.phi_step_deg = 10;
+  });
+}
+
 }  // namespace pipegrasp::optimise::test
