@@ -114,6 +114,15 @@ struct EvaluationWorkspace::State {
   bool feasible = false;
   bool approach_failed = false;
   std::size_t last_unreachable = 0;                // lower_bound: the waypoint that failed last
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  // A waypoint's IK solutions solved ahead of the others (the bound tries the last unreachable
+  // waypoint first), for the next solve_all_ik to take instead of solving them again.
+  struct PresolvedLayer {
+    std::size_t waypoint = kNone;
+    std::vector<kinematics::Joints> vertices;
+    std::vector<kinematics::SolutionTurns> turns;
+    std::vector<TurnBranch> branches;  // instead of vertices, for the branch graph
+  } presolved;
   LayeredPathWorkspace path_workspace;
   WrappedPathWorkspace wrapped_workspace;
   kinematics::Jacobian jacobian;
@@ -243,11 +252,9 @@ Evaluation infeasible(int constraint_cost, GraspReport* report) {
   return result;
 }
 
-void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
-  const Problem& p = *s.problem;
-  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
-  s.collision.attach_pipe(grasp_pose.inverse(), g.section);
-  const auto& trajectory = p.trajectory();
+// T_e,i of every waypoint and the directions of travel u_i.
+void fill_tcp_poses(State& s, const Eigen::Isometry3d& grasp_pose, GraspReport* report) {
+  const auto& trajectory = s.problem->trajectory();
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     s.tcp[i] = trajectory[i] * grasp_pose;
     s.direction[i] = Eigen::Vector3d::Zero();
@@ -260,6 +267,14 @@ void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
       report->waypoints[i].tcp_pose = s.tcp[i];
     }
   }
+}
+
+// The poses, and the pipe in the gripper for the collision checks.
+void fill_poses(State& s, const frame::GridGrasp& g, GraspReport* report) {
+  const Problem& p = *s.problem;
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
+  s.collision.attach_pipe(grasp_pose.inverse(), g.section);
+  fill_tcp_poses(s, grasp_pose, report);
 }
 
 Evaluation finish_feasible(State& s, const frame::GridGrasp& g, double path_cost,
@@ -422,16 +437,23 @@ int solve_all_ik(State& s, bool stop_at_unreachable = false) {
   s.vertex_turns.clear();
   for (std::size_t i = 0; i < n; ++i) {
     s.layer_begin[i] = static_cast<int>(s.vertices.size());
-    solve_waypoint_ik(s, i);
+    if (i == s.presolved.waypoint) {
+      s.vertices.insert(s.vertices.end(), s.presolved.vertices.begin(), s.presolved.vertices.end());
+      s.vertex_turns.insert(s.vertex_turns.end(), s.presolved.turns.begin(), s.presolved.turns.end());
+    } else {
+      solve_waypoint_ik(s, i);
+    }
     if (s.layer_begin[i] == static_cast<int>(s.vertices.size())) {
       cost += 2;
       s.status[i] = WaypointStatus::unreachable;
       if (stop_at_unreachable) {
         s.last_unreachable = i;
+        s.presolved.waypoint = State::kNone;
         return cost;
       }
     }
   }
+  s.presolved.waypoint = State::kNone;
   s.layer_begin[n] = static_cast<int>(s.vertices.size());
   s.wrapped.reset(std::span<const int>(s.layer_begin.data(), n + 1), s.vertices, s.vertex_turns);
   return cost;
@@ -556,6 +578,13 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
     if (cost > 0) return infeasible(cost, report);
   }
 
+  if (options.check_vertices_first) {
+    for (std::size_t i = 0; i < n; ++i) {
+      bool any = false;
+      for (int v = 0; v < graph.width(i); ++v) any = graph.vertex_passes(i, v, vertex_check) || any;
+      if (!any && options.feasibility_only && !report) return infeasible(1, report);
+    }
+  }
   compute_vertex_costs(s);
   std::fill(s.failed_at_t.begin(), s.failed_at_t.end(), -1.0);
 
@@ -611,16 +640,23 @@ Evaluation search_ik_graph(State& s, Graph& graph, Search&& search, const frame:
 
 // The IK graph of every solution of grasp g, for a bound; false when the gripper does not fit
 // or a waypoint is out of reach. Most of a grid is out of reach, and neighbouring grasps mostly
-// fail at the same waypoint: the one that failed last is tried first, and the first failure
-// ends the bound.
+// fail at the same waypoint: the one that failed last is tried first, with only its own pose
+// computed, and the first failure ends the bound. A bound checks no collisions, so the pipe is
+// not attached to the gripper.
 bool solve_ik_graph_for_bound(State& s, const frame::GridGrasp& g) {
   const Problem& problem = *s.problem;
   if (!problem.gripper_fits(g.section)) return false;
-  fill_poses(s, g, nullptr);
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(problem.pipe(), problem.grid().grasp(g));
+  const std::size_t first = s.last_unreachable;
+  s.tcp[first] = problem.trajectory()[first] * grasp_pose;
   s.vertices.clear();
   s.vertex_turns.clear();
-  solve_waypoint_ik(s, s.last_unreachable);
+  solve_waypoint_ik(s, first);
   if (s.vertices.empty()) return false;
+  fill_tcp_poses(s, grasp_pose, nullptr);
+  s.presolved.vertices.swap(s.vertices);
+  s.presolved.turns.swap(s.vertex_turns);
+  s.presolved.waypoint = first;
   return solve_all_ik(s, true) == 0;
 }
 
@@ -669,16 +705,12 @@ enum class BranchGraph { built, unreachable, truncated };
 
 // solve_ik_graph_for_bound's graph for the wrapped search, built from the IK's branches without
 // writing out their turn variants' values (on the UR10e 256 per waypoint, most of what the bound
-// spent). s.vertices stays empty: the graph's vertices are known by their turns alone.
+// spent), the first-tried waypoint solved once as there. s.vertices stays empty: the graph's
+// vertices are known by their turns alone.
 BranchGraph solve_branch_graph_for_bound(State& s, const frame::GridGrasp& g) {
   const Problem& p = *s.problem;
   if (!p.gripper_fits(g.section)) return BranchGraph::unreachable;
-  fill_poses(s, g, nullptr);
   const std::size_t n = p.waypoint_count();
-  s.vertices.clear();
-  s.vertex_turns.clear();
-  s.new_branches.clear();
-  s.new_branch_begin.assign(n + 1, 0);
   const kinematics::Robot& robot = p.robot();
   auto solve = [&](std::size_t i) {
     s.layer_begin[i] = static_cast<int>(s.vertex_turns.size());
@@ -691,12 +723,29 @@ BranchGraph solve_branch_graph_for_bound(State& s, const frame::GridGrasp& g) {
     }
     return true;
   };
-  // The waypoint that failed last first, as solve_ik_graph_for_bound does.
-  if (!solve(s.last_unreachable)) return BranchGraph::truncated;
-  if (s.vertex_turns.empty()) return BranchGraph::unreachable;
+  const Eigen::Isometry3d grasp_pose = frame::grasp_pose(p.pipe(), p.grid().grasp(g));
+  const std::size_t first = s.last_unreachable;
+  s.tcp[first] = p.trajectory()[first] * grasp_pose;
+  s.vertices.clear();
   s.vertex_turns.clear();
   s.new_branches.clear();
+  s.new_branch_begin.assign(n + 1, 0);
+  if (!solve(first)) return BranchGraph::truncated;
+  if (s.vertex_turns.empty()) return BranchGraph::unreachable;
+  fill_tcp_poses(s, grasp_pose, nullptr);
+  // A layer's branches and turns are numbered within the layer: it moves to its place as it is.
+  s.presolved.branches.swap(s.new_branches);
+  s.presolved.turns.swap(s.vertex_turns);
+  s.new_branches.clear();
+  s.vertex_turns.clear();
   for (std::size_t i = 0; i < n; ++i) {
+    if (i == first) {
+      s.layer_begin[i] = static_cast<int>(s.vertex_turns.size());
+      s.new_branch_begin[i] = s.new_branches.size();
+      s.vertex_turns.insert(s.vertex_turns.end(), s.presolved.turns.begin(), s.presolved.turns.end());
+      s.new_branches.insert(s.new_branches.end(), s.presolved.branches.begin(), s.presolved.branches.end());
+      continue;
+    }
     if (!solve(i)) return BranchGraph::truncated;
     if (s.layer_begin[i] == static_cast<int>(s.vertex_turns.size())) {
       s.status[i] = WaypointStatus::unreachable;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <span>
 
 #include "optimise/detail/parallel_for.hpp"
 
@@ -74,8 +75,10 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
   const frame::GraspGrid& grid = problem.grid();
   ExhaustiveResult result;
   result.grid_size = grid.size();
+  // One workspace per thread for both phases: a workspace is built once, not per block.
+  std::vector<EvaluationWorkspace> pool = detail::workspaces(problem, settings.threads);
   std::vector<double> bounds(grid.size());
-  parallel_for(problem, settings.threads, grid.size(), [&](EvaluationWorkspace& ws, std::size_t i) {
+  parallel_for(std::span(pool), grid.size(), [&](EvaluationWorkspace& ws, std::size_t i) {
     bounds[i] = evaluate::lower_bound(problem, ws, grid.at(i));
   });
   std::vector<std::uint64_t> order;
@@ -100,7 +103,13 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
     evaluate::EvaluationOptions options;
     options.cutoff = limit < GraspScore::kInfinityCost ? std::nextafter(limit, GraspScore::kInfinityCost) : limit;
     options.feasibility_only = true;  // an infeasible grasp's Cost(C) is never used here
-    parallel_for(problem, settings.threads, count, [&](EvaluationWorkspace& ws, std::size_t k) {
+    // Until a feasible grasp is found there is no cutoff, and an evaluation's outcome does not
+    // depend on what it checks first: checking every vertex first leaves every result and count
+    // as they are and saves the searches that failing vertices found one by one would repeat
+    // (on Pipe3 the first 55,000 grasps in bound order are infeasible). With a cutoff it could
+    // change which evaluations the cutoff stops, so it is not used there.
+    options.check_vertices_first = limit == GraspScore::kInfinityCost;
+    parallel_for(std::span(pool), count, [&](EvaluationWorkspace& ws, std::size_t k) {
       const std::uint64_t index = order[start + k];
       if (bounds[index] > limit) return;  // left default: not evaluated
       block_results[k] = evaluate::evaluate(problem, ws, grid.at(index), options);
