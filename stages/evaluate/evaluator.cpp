@@ -692,8 +692,10 @@ bool append_branches(State& s, std::size_t i, double carriage_m) {
     for (std::size_t j = kinematics::kArmJoints; j-- > 0;) {
       for (int t = 1; t < from.turns[j]; ++t) {
         kinematics::SolutionTurns* copy = out + static_cast<std::size_t>(t) * block;
-        std::copy_n(out, block, copy);
-        for (std::size_t k = 0; k < block; ++k) copy[k].turn[j] = static_cast<std::uint8_t>(t);
+        for (std::size_t k = 0; k < block; ++k) {  // blocks of a few entries: no memmove call
+          copy[k] = out[k];
+          copy[k].turn[j] = static_cast<std::uint8_t>(t);
+        }
       }
       block *= static_cast<std::size_t>(from.turns[j]);
     }
