@@ -425,9 +425,11 @@ double wrapped_pass(const WrappedGraph& graph, std::span<const double> branch_co
   const bool incremental = first_layer > 0 && ws.cost.size() == total && !ws.costs_skipped;
   ws.costs_skipped = bounds != nullptr;
   if (!incremental) {
-    ws.cost.assign(total, kInfinity);
-    ws.parent.assign(total, -1);
+    // Layer 0 starts the paths; the pass sets every later vertex, searched or skipped.
+    ws.cost.resize(total);
+    ws.parent.resize(total);
     std::fill(ws.cost.begin(), ws.cost.begin() + layers[1], 0.0);
+    std::fill(ws.parent.begin(), ws.parent.begin() + layers[1], -1);
     first_layer = 1;
   }
   // What a later incremental pass reads; a bounded pass's costs are never reused.
