@@ -98,7 +98,7 @@ struct EvaluationWorkspace::State {
   std::vector<int> layer_begin;
   WrappedGraph wrapped;                            // its branches, and the checks made on it
   std::vector<TurnBranch> new_branches;            // the next graph's branches, while built
-  std::vector<std::size_t> new_branch_begin;       // and where each layer's begin
+  std::vector<std::size_t> new_branch_begin;       // and each layer's first among them
   std::vector<double> branch_cost;                 // per branch: Σ w_k · vertex term k
   std::vector<double> vertex_cost;                 // per vertex: its branch's (dense search)
   LazyGraph graph;                                 // the checks of the dense search
