@@ -703,7 +703,8 @@ bool append_branches(State& s, std::size_t i, double carriage_m) {
   return true;
 }
 
-enum class BranchGraph { built, unreachable, truncated };
+// not_built: solve_ik would have truncated a list, so the graph needs every solution written out.
+enum class BranchGraph { built, unreachable, not_built };
 
 // solve_ik_graph_for_bound's graph for the wrapped search, built from the IK's branches without
 // writing out their turn variants' values (on the UR10e 256 per waypoint, most of what the bound
@@ -732,7 +733,7 @@ BranchGraph solve_branch_graph_for_bound(State& s, const frame::GridGrasp& g) {
   s.vertex_turns.clear();
   s.new_branches.clear();
   s.new_branch_begin.assign(n + 1, 0);
-  if (!solve(first)) return BranchGraph::truncated;
+  if (!solve(first)) return BranchGraph::not_built;
   if (s.vertex_turns.empty()) return BranchGraph::unreachable;
   fill_tcp_poses(s, grasp_pose, nullptr);
   // A layer's branches and turns are numbered within the layer: it moves to its place as it is.
@@ -748,7 +749,7 @@ BranchGraph solve_branch_graph_for_bound(State& s, const frame::GridGrasp& g) {
       s.new_branches.insert(s.new_branches.end(), s.presolved.branches.begin(), s.presolved.branches.end());
       continue;
     }
-    if (!solve(i)) return BranchGraph::truncated;
+    if (!solve(i)) return BranchGraph::not_built;
     if (s.layer_begin[i] == static_cast<int>(s.vertex_turns.size())) {
       s.status[i] = WaypointStatus::unreachable;
       s.last_unreachable = i;
@@ -767,26 +768,18 @@ double lower_bound(const Problem& problem, EvaluationWorkspace& workspace, const
                    IkGraphSearch search) {
   State& s = detail::WorkspaceAccess::state(workspace);
   const std::size_t n = problem.waypoint_count();
-  if (search == IkGraphSearch::wrapped) {
-    switch (solve_branch_graph_for_bound(s, g)) {
-      case BranchGraph::unreachable:
-        return GraspScore::kInfinityCost;
-      case BranchGraph::built:
-        compute_branch_costs(s);
-        return shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, problem.weights()[Objective::joint_motion],
-                                             s.wrapped_workspace, s.path, problem.carriage_m_per_rad()) +
-               position_cost_of(s, g);
-      case BranchGraph::truncated:
-        break;  // solved again below, every solution written out
-    }
-  }
-  if (!solve_ik_graph_for_bound(s, g)) return GraspScore::kInfinityCost;
-  compute_vertex_costs(s);
+  // The wrapped search's graph from the IK's branches unless solve_ik would truncate a list;
+  // otherwise, and for the dense search, from every solution written out.
+  const BranchGraph graph = search == IkGraphSearch::wrapped ? solve_branch_graph_for_bound(s, g) : BranchGraph::not_built;
+  if (graph == BranchGraph::unreachable) return GraspScore::kInfinityCost;
+  if (graph == BranchGraph::not_built && !solve_ik_graph_for_bound(s, g)) return GraspScore::kInfinityCost;
   double path = 0;
   if (search == IkGraphSearch::wrapped) {
+    compute_branch_costs(s);
     path = shortest_wrapped_path_bounded(s.wrapped, s.branch_cost, problem.weights()[Objective::joint_motion],
                                          s.wrapped_workspace, s.path, problem.carriage_m_per_rad());
   } else {
+    compute_vertex_costs(s);
     const PathCosts costs{s, problem.weights()};
     path = shortest_layered_path(
         std::span<const int>(s.layer_begin.data(), n + 1), [&](int i, int v) { return costs.vertex(i, v); },

@@ -67,12 +67,12 @@ Joints clamp_to_limits(const Robot& robot, Joints q) {
   return q;
 }
 
-
 // Each distinct branch of the pose with a value of every joint within the limits, in the
 // closed form's order: emit(values, counts) with joint j's values 2π apart values[j][0 …
 // counts[j]), increasing; it returns false to stop.
 template <typename Emit>
-[[gnu::always_inline]] inline void for_each_branch(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, double carriage_m, Emit&& emit) noexcept {
+[[gnu::always_inline]] inline void for_each_branch(const Robot& robot, const Eigen::Isometry3d& world_T_tcp,
+                                                   double carriage_m, Emit&& emit) noexcept {
   Eigen::Isometry3d mount_relative_tcp = world_T_tcp;  // the TCP as seen with the carriage at 0
   if (robot.rail()) mount_relative_tcp.translation() -= robot.rail()->direction * carriage_m;
   const Eigen::Isometry3d base_T_flange = robot.base_T_world() * mount_relative_tcp * robot.tcp_T_flange();

@@ -20,12 +20,12 @@ std::uint64_t find_root(std::vector<std::uint64_t>& parent, std::uint64_t x) {
   return x;
 }
 
-void survey(const evaluate::Problem& problem, const ExhaustiveSettings& settings,
-            const std::vector<double>& bounds, ExhaustiveResult& result) {
+void survey(const evaluate::Problem& problem, std::span<EvaluationWorkspace> pool, const std::vector<double>& bounds,
+            ExhaustiveResult& result) {
   const frame::GraspGrid& grid = problem.grid();
   const std::uint64_t size = grid.size();
   std::vector<std::uint8_t> feasible(size, 0);
-  parallel_for(problem, settings.threads, size, [&](EvaluationWorkspace& ws, std::size_t i) {
+  parallel_for(pool, size, [&](EvaluationWorkspace& ws, std::size_t i) {
     if (bounds[i] >= GraspScore::kInfinityCost) return;
     evaluate::EvaluationOptions options;
     options.feasibility_only = true;
@@ -139,7 +139,7 @@ ExhaustiveResult exhaustive(const evaluate::Problem& problem, const ExhaustiveSe
       if (r.score.total <= result.best.score.total * slack) result.near_optimal.push_back(r);
     }
   }
-  if (settings.survey) survey(problem, settings, bounds, result);
+  if (settings.survey) survey(problem, pool, bounds, result);
   return result;
 }
 

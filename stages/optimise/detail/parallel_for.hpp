@@ -42,11 +42,4 @@ inline std::vector<evaluate::EvaluationWorkspace> workspaces(const evaluate::Pro
   return out;
 }
 
-/// As above with fresh workspaces, `threads` of them.
-template <typename Body>
-void parallel_for(const evaluate::Problem& problem, int threads, std::size_t count, Body&& body) {
-  std::vector<evaluate::EvaluationWorkspace> pool = workspaces(problem, threads);
-  parallel_for(std::span<evaluate::EvaluationWorkspace>(pool), count, body);
-}
-
 }  // namespace pipegrasp::optimise::detail
