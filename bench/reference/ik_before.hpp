@@ -1,8 +1,8 @@
 #pragma once
 // The all-solutions IK of the OPW family as it was before the closed form shared its sines,
-// cosines and arc tangents between branches: kept so that the kinematics benchmark can time
-// both side by side and a test can check that the two return bit-identical solutions (every
-// figure of a result depends on them). Not used by pipegrasp itself.
+// cosines and arc tangents between branches and took its sines and cosines from its vectors:
+// kept so that the kinematics benchmark can time both side by side and a test can check that
+// the two return the same solutions to 1e-12 rad. Not used by pipegrasp itself.
 
 #include "kinematics/ik.hpp"
 

@@ -45,7 +45,8 @@ namespace pipegrasp::evaluate {
 /// Bump whenever a change to the evaluation can change any result: it is part of every cache
 /// key, so stale cached evaluations can never be reused.
 /// 2: approach and retreat checks count in Cost(C).
-inline constexpr int kEvaluatorVersion = 2;
+/// 3: the OPW closed form's sines and cosines from its vectors (solutions differ by rounding).
+inline constexpr int kEvaluatorVersion = 3;
 
 /// The format byte of evaluation records; part of the evaluations' cache key.
 inline constexpr std::uint8_t kEvaluationRecordFormat = 2;

@@ -78,36 +78,72 @@ Eigen::Isometry3d forward(const OpwParameters& p, const double (&t)[kArmJoints])
   return pose;
 }
 
-// Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3);
-// c1, s1 are cos θ1, sin θ1, shared by the two elbow branches of a shoulder branch.
+// A unit direction (cos, sin) of an angle.
+struct Direction {
+  double c, s;
+};
+
+// (x, y) / |(x, y)|: the cosine and sine of atan2(y, x) without calling them; where the length
+// underflows, of atan2(y, x) itself (0 or ±π for a zero vector, as atan2 gives).
+Direction direction_of(double x, double y) {
+  const double length2 = x * x + y * y;
+  if (!(length2 > 1e-280)) {
+    const double angle = std::atan2(y, x);
+    return {std::cos(angle), std::sin(angle)};
+  }
+  const double inverse_length = 1.0 / std::sqrt(length2);
+  return {x * inverse_length, y * inverse_length};
+}
+
+// cos and sin of a + b and of a − b.
+Direction sum(const Direction& a, const Direction& b) { return {a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s}; }
+Direction difference(const Direction& a, const Direction& b) { return {a.c * b.c + a.s * b.s, a.s * b.c - a.c * b.s}; }
+
+// Spherical wrist: R_ce = Rz(θ4) Ry(θ5) Rz(θ6) with R_ce = R_0cᵀ R and R_0c = Rz(θ1) Ry(θ2+θ3).
+// `shoulder` and `arm` are the directions of θ1 and θ2 + θ3, from the closed form's own
+// vectors rather than from the angles (which it reports as well): sines and cosines by
+// products and square roots instead of calls, the wrist's solution the same up to rounding.
 // arm_q holds the joint values of θ1, θ2, θ3, which both wrist branches share.
-void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], double c1, double s1,
-               double t2, double t3, const Eigen::Matrix3d& r, AnalyticSolutions& out) {
+void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], const Direction& shoulder,
+               const Direction& arm, const Eigen::Matrix3d& r, const LeadingJointRanges* ranges,
+               AnalyticSolutions& out) {
   if (!(std::isfinite(arm_q[0]) && std::isfinite(arm_q[1]) && std::isfinite(arm_q[2]))) return;
-  const double c23 = std::cos(t2 + t3), s23 = std::sin(t2 + t3);
-  Eigen::Matrix3d r0c;
-  r0c << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0.0, c23;
-  const Eigen::Matrix3d w = r0c.transpose() * r;
-  const double s5 = std::sqrt(w(0, 2) * w(0, 2) + w(1, 2) * w(1, 2));
-  const double t5 = std::atan2(s5, w(2, 2));
-  const double t4 = s5 > kWristSingular ? std::atan2(w(1, 2), w(0, 2)) : 0.0;
+  // Columns 0 and 2 of w = R_0cᵀ R (the others are not needed): Rz(θ1)ᵀ, then Ry(θ2+θ3)ᵀ.
+  const auto wrist_frame = [&](const Eigen::Vector3d& v) {
+    const double x = shoulder.c * v.x() + shoulder.s * v.y(), y = shoulder.c * v.y() - shoulder.s * v.x();
+    return Eigen::Vector3d(arm.c * x - arm.s * v.z(), y, arm.s * x + arm.c * v.z());
+  };
+  const Eigen::Vector3d w0 = wrist_frame(r.col(0)), w2 = wrist_frame(r.col(2));
+  const double s5_squared = w2.x() * w2.x() + w2.y() * w2.y(), s5 = std::sqrt(s5_squared);
+  const double t5 = std::atan2(s5, w2.z());
+  if (ranges) {
+    const auto bend_usable = [&](double theta5) {
+      return lowest_turn_from(joint_value(m, 4, theta5), ranges->bend_lower) <= ranges->bend_upper;
+    };
+    if (!bend_usable(t5) && !bend_usable(-t5)) {
+      skip(arm_q, out);
+      return;
+    }
+  }
+  const bool regular = s5 > kWristSingular;
+  const double t4 = regular ? std::atan2(w2.y(), w2.x()) : 0.0;
   // θ6 from the residual Rz(θ6) = Ry(−θ5) Rz(−θ4) R_ce rather than from w(2,0), w(2,1): near the
-  // singularity θ4 is ill-conditioned, and the residual makes θ6 absorb its error exactly.
-  const double c4 = std::cos(t4), s4 = std::sin(t4);
-  const double norm5 = std::sqrt(s5 * s5 + w(2, 2) * w(2, 2));
-  const double c5 = w(2, 2) / norm5, sn5 = s5 / norm5;
-  const double t6 =
-      std::atan2(-s4 * w(0, 0) + c4 * w(1, 0), c5 * (c4 * w(0, 0) + s4 * w(1, 0)) - sn5 * w(2, 0));
+  // singularity θ4 is ill-conditioned, and the residual makes θ6 absorb its error exactly. With
+  // cos θ4, sin θ4 as (w02, w12) / s5 and cos θ5, sin θ5 as (w22, s5) (a unit vector up to
+  // rounding), both of atan2's arguments scaled by s5 > 0, which leaves the angle and saves the
+  // divisions; at the singularity θ4 = 0.
+  const double t6 = regular ? std::atan2(w2.x() * w0.y() - w2.y() * w0.x(),
+                                         w2.z() * (w2.x() * w0.x() + w2.y() * w0.y()) - s5_squared * w0.z())
+                            : std::atan2(w0.y(), w2.z() * w0.x() - s5 * w0.z());
   emit_wrist(m, arm_q, t4, t5, t6, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
   emit_wrist(m, arm_q, t4 + kPi, -t5, t6 + kPi, out);
 }
 
-// The branches share what they can, and every shared value is the one a separate evaluation
-// would give, bit for bit (the solutions feed every figure of a result): cos θ1 and sin θ1 per
-// shoulder branch; sin δ and cos δ of the elbow angle, since sin(−δ) = −sin δ, cos(−δ) = cos δ
-// and atan2(−y, x) = −atan2(y, x) exactly in IEEE arithmetic as glibc rounds them; and for
-// b = 0 the shoulder offsets atan2(0, ±n), which are exactly 0 and π.
+// The branches share what they can: the shoulder's and the elbow's angles and directions per
+// shoulder branch; the elbow's two branches use that sin(−δ) = −sin δ, cos(−δ) = cos δ and
+// atan2(−y, x) = −atan2(y, x) exactly in IEEE arithmetic; and for b = 0 the shoulder offsets
+// atan2(0, ±n) are exactly 0 and π.
 // The reach excess analytic_reach_excess reports: the least over the branches a solve drops.
 struct ReachExcess {
   double metres = std::numeric_limits<double>::infinity();
@@ -121,14 +157,15 @@ struct ElbowConstants {
   std::uint64_t a2_bits = 0, c3_bits = 0;
   bool valid = false;
   double k2 = 0, k = 0, psi3 = 0;
+  Direction psi3_direction{1, 0};
 };
 
 const ElbowConstants& elbow_constants_of(const OpwParameters& p) {
   thread_local ElbowConstants memo;
   const auto a2_bits = std::bit_cast<std::uint64_t>(p.a2), c3_bits = std::bit_cast<std::uint64_t>(p.c3);
   if (!memo.valid || memo.a2_bits != a2_bits || memo.c3_bits != c3_bits) {
-    const double k2 = p.a2 * p.a2 + p.c3 * p.c3;
-    memo = {a2_bits, c3_bits, true, k2, std::sqrt(k2), std::atan2(p.a2, p.c3)};
+    const double k2 = p.a2 * p.a2 + p.c3 * p.c3, psi3 = std::atan2(p.a2, p.c3);
+    memo = {a2_bits, c3_bits, true, k2, std::sqrt(k2), psi3, direction_of(p.c3, p.a2)};
   }
   return memo;
 }
@@ -180,11 +217,14 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
       if (!elbow_usable[e]) skip(q[e], out);
     }
     if (!elbow_usable[0] && !elbow_usable[1]) continue;
+    // sin δ from cos δ; (1 − x)(1 + x) keeps its digits where δ is small.
+    const Direction delta{cos_delta, std::sqrt((1.0 - cos_delta) * (1.0 + cos_delta))};
     const double reach_angle = std::atan2(ux[i], uz);
-    const double elbow = std::atan2(k * std::sin(d), p.c2 + k * std::cos(d));
+    const double elbow_x = p.c2 + k * delta.c, elbow_y = k * delta.s;
+    const double elbow = std::atan2(elbow_y, elbow_x);
     const double theta2[2] = {reach_angle - elbow, reach_angle + elbow};
-    double c1 = 0.0, s1 = 0.0;
-    bool shoulder_trig = false;
+    Direction shoulder{0, 0}, arm[2] = {{0, 0}, {0, 0}};  // of θ1 and of θ2 + θ3 per elbow branch
+    bool directions_known = false;
     for (int e = 0; e < 2; ++e) {
       if (!elbow_usable[e]) continue;
       q[e][1] = joint_value(m, 1, theta2[e]);
@@ -192,12 +232,21 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
         skip(q[e], out);
         continue;
       }
-      if (!shoulder_trig) {
-        c1 = std::cos(theta1[i]);
-        s1 = std::sin(theta1[i]);
-        shoulder_trig = true;
+      if (!directions_known) {
+        const Direction toward = direction_of(c.x(), c.y());
+        if (no_lateral_offset) {
+          shoulder = i == 0 ? toward : Direction{-toward.c, -toward.s};
+        } else {
+          shoulder = difference(toward, direction_of(i == 0 ? n : -n, p.b));
+        }
+        // θ2 + θ3 = (R − ψ3) ± (δ − E).
+        const Direction reach = difference(direction_of(uz, ux[i]), elbow_constants.psi3_direction);
+        const Direction bend = difference(delta, direction_of(elbow_x, elbow_y));
+        arm[0] = sum(reach, bend);
+        arm[1] = difference(reach, bend);
+        directions_known = true;
       }
-      opw_wrist(m, q[e], c1, s1, theta2[e], theta3[e], r, out);
+      opw_wrist(m, q[e], shoulder, arm[e], r, ranges, out);
     }
   }
 }
@@ -323,6 +372,10 @@ void inverse(const UrModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions&
 
 double wrap_to_pi(double angle) noexcept {
   if (!std::isfinite(angle)) return angle;
+  // The loops' first steps as selects, which cover the closed forms' angles without a branch
+  // to mispredict; the same steps, so the same result.
+  angle = angle > kPi ? angle - kTwoPi : angle;
+  angle = angle <= -kPi ? angle + kTwoPi : angle;
   while (angle > kPi) angle -= kTwoPi;
   while (angle <= -kPi) angle += kTwoPi;
   return angle;

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <variant>
 
@@ -63,29 +64,38 @@ struct AnalyticSolutions {
   std::array<ArmJoints, kCapacity> q;
   int count = 0;
   /// Solving within LeadingJointRanges: the arm configurations left unfinished because joint 0,
-  /// 1 or 2 lies outside them, each with the joint values computed before it was left and NaN
-  /// for the others (always the wrist's). One entry stands for all the branches it would have
-  /// given (the two wrist branches, or the whole shoulder branch when joint 0 is outside).
+  /// 1 or 2 lies outside them, or joint 4 in both wrist branches, each with the joint values
+  /// computed before it was left and NaN for the others (always the wrist's). One entry stands
+  /// for all the branches it would have given (the two wrist branches, or the whole shoulder
+  /// branch when joint 0 is outside).
   std::array<ArmJoints, kCapacity> skipped;
   int skipped_count = 0;
 };
 
-/// The values of the arm's joints 0–2 (rad) a caller can use, so that a solve leaves a branch
-/// unfinished as soon as one of them is known to be unusable: joint j's value q is usable when
-/// some q + 2πk (k integer) lies in [lower[j], upper[j]], that is when
-/// lowest_turn_from(q, lower[j]) <= upper[j].
+/// The values of the arm's joints 0–2 and 4 (rad) a caller can use, so that a solve leaves a
+/// branch unfinished as soon as one of them is known to be unusable: joint j's value q is usable
+/// when some q + 2πk (k integer) lies in [lower[j], upper[j]], that is when
+/// lowest_turn_from(q, lower[j]) <= upper[j]; joint 4 (the wrist's bend) likewise by
+/// bend_lower and bend_upper, by default any value.
 struct LeadingJointRanges {
   static constexpr std::size_t kJoints = 3;
   std::array<double, kJoints> lower, upper;
+  double bend_lower = -std::numeric_limits<double>::infinity();
+  double bend_upper = std::numeric_limits<double>::infinity();
 };
 
 /// q + 2πk for the least integer k that puts it at or above `lower` (up to rounding; callers
 /// compare its result with their bound, so both must use this one function).
 inline double lowest_turn_from(double q, double lower) noexcept {
   constexpr double kTurn = 2.0 * std::numbers::pi;
-  // Within a turn above `lower` the answer is q itself, bit for bit, without the division:
-  // lower − q < 0 then divides into (−1, 0) or to −0, whose ceiling −0 adds nothing to q.
-  if (q > lower && q - lower <= kTurn * (1.0 - 1e-12)) return q;
+  // Within a turn of `lower` the answer needs no division, bit for bit: with lower − q in
+  // [−1, 0) turns (or −0) the ceiling is −0 and q stays; in [−2, −1) turns it is −1, and
+  // q + kTurn · (−1) is q − kTurn; in (0, 1] turns it is 1. The margins keep the quotient's
+  // rounding away from the integers.
+  const double above = q - lower;
+  if (above > 0.0 && above <= kTurn * (1.0 - 1e-12)) return q;
+  if (above > kTurn * (1.0 + 1e-12) && above <= kTurn * (2.0 - 1e-12)) return q - kTurn;
+  if (above <= -kTurn * 1e-12 && above >= -kTurn * (1.0 - 1e-12)) return q + kTurn;
   return q + kTurn * std::ceil((lower - q) / kTurn);
 }
 
@@ -99,8 +109,9 @@ void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_
                       AnalyticSolutions& out) noexcept;
 
 /// analytic_inverse's branches, in its order and bit for bit the same, less those whose joint
-/// 0, 1 or 2 is unusable by `usable`: these are listed in out.skipped instead, which saves the
-/// trigonometry of their remaining joints. OPW only; for UR every branch is computed (no skips).
+/// 0, 1 or 2 is unusable by `usable`, and the pairs of wrist branches whose joint 4 is unusable
+/// in both: these are listed in out.skipped instead, which saves the trigonometry of their
+/// remaining joints. OPW only; for UR every branch is computed (no skips).
 void analytic_inverse(const AnalyticModel& model, const Eigen::Isometry3d& base_T_flange,
                       const LeadingJointRanges& usable, AnalyticSolutions& out) noexcept;
 

@@ -20,6 +20,9 @@ double angular_distance(double a, double b) {
 }
 
 bool same_branch(const ArmJoints& a, const ArmJoints& b) {
+  // Joint 3 first: it tells the two wrist branches of an arm configuration apart (they are π
+  // apart there, and alike on joints 0–2), and almost any two others.
+  if (angular_distance(a[3], b[3]) > kDuplicateTolerance) return false;
   for (std::size_t i = 0; i < kArmJoints; ++i) {
     if (angular_distance(a[i], b[i]) > kDuplicateTolerance) return false;
   }
@@ -86,11 +89,14 @@ template <typename Emit>
     window_upper[j] = lim.upper + kLimitTolerance;
   }
 
-  // Branches whose joint 0, 1 or 2 fits no value within its limits are left unfinished; the
-  // rare pose where one might have hidden another as its duplicate is solved again in full.
+  // Branches whose joint 0, 1 or 2 fits no value within its limits, or whose joint 4 does in
+  // neither wrist branch, are left unfinished; the rare pose where one might have hidden
+  // another as its duplicate is solved again in full.
   LeadingJointRanges usable;
   std::copy(window_lower, window_lower + LeadingJointRanges::kJoints, usable.lower.begin());
   std::copy(window_upper, window_upper + LeadingJointRanges::kJoints, usable.upper.begin());
+  usable.bend_lower = window_lower[4];
+  usable.bend_upper = window_upper[4];
   AnalyticSolutions raw;
   analytic_inverse(robot.analytic_model(), base_T_flange, usable, raw);
   if (near_skipped(raw)) analytic_inverse(robot.analytic_model(), base_T_flange, raw);
@@ -137,6 +143,37 @@ template <typename Emit>
   }
 }
 
+// Lists the variants of joints J … 5 after `values`, the first J joints' (with their turns),
+// into out.q and out.turns from entry `count` on: one loop per joint rather than an odometer,
+// since most joints have a single value, with the values in registers until each solution is
+// written. False when the list is full.
+template <std::size_t J, typename... Values>
+[[gnu::always_inline]] inline bool list_variants(const double (&variants)[kArmJoints][kMaxTurnVariants],
+                                                 const int (&variant_count)[kArmJoints], const Joints& prototype,
+                                                 IkSolutions& out, int& count, SolutionTurns turns,
+                                                 Values... values) noexcept {
+  if constexpr (J == kArmJoints) {
+    if (count == IkSolutions::kCapacity) {
+      out.truncated = true;
+      return false;
+    }
+    Joints& q = out.q[static_cast<std::size_t>(count)];
+    q = prototype;
+    std::size_t j = 0;
+    ((q[j++] = values), ...);
+    out.turns[static_cast<std::size_t>(count++)] = turns;
+    return true;
+  } else {
+    const int n = variant_count[J];
+    for (int t = 0; t < n; ++t) {
+      turns.turn[J] = static_cast<std::uint8_t>(t);
+      if (!list_variants<J + 1>(variants, variant_count, prototype, out, count, turns, values..., variants[J][t]))
+        return false;
+    }
+    return true;
+  }
+}
+
 }  // namespace
 
 void solve_ik_branches(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkBranches& out,
@@ -170,33 +207,16 @@ void solve_ik(const Robot& robot, const Eigen::Isometry3d& world_T_tcp, IkSoluti
               double carriage_m) noexcept {
   out.count = 0;
   out.truncated = false;
-  const bool on_rail = robot.rail().has_value();
-  const std::size_t joint_count = robot.joint_count();
+  Joints prototype(robot.joint_count());
+  if (robot.rail()) prototype[kArmJoints] = carriage_m;
   std::uint16_t branch_number = 0;
   for_each_branch(robot, world_T_tcp, carriage_m,
-                  [&out, &branch_number, on_rail, joint_count, carriage_m](
-                      const double (&variants)[kArmJoints][kMaxTurnVariants], const int (&variant_count)[kArmJoints]) {
-                    int index[kArmJoints] = {0, 0, 0, 0, 0, 0};
-                    for (;;) {
-                      if (out.count == IkSolutions::kCapacity) {
-                        out.truncated = true;
-                        return false;
-                      }
-                      SolutionTurns& turns = out.turns[static_cast<std::size_t>(out.count)];
-                      Joints& q = out.q[static_cast<std::size_t>(out.count++)];
-                      q = Joints(joint_count);
-                      turns.branch = branch_number;
-                      for (std::size_t j = 0; j < kArmJoints; ++j) {
-                        q[j] = variants[j][index[j]];
-                        turns.turn[j] = static_cast<std::uint8_t>(index[j]);
-                      }
-                      if (on_rail) q[kArmJoints] = carriage_m;
-                      int j = static_cast<int>(kArmJoints) - 1;
-                      while (j >= 0 && ++index[j] == variant_count[j]) index[j--] = 0;
-                      if (j < 0) break;
-                    }
-                    ++branch_number;
-                    return true;
+                  [&](const double (&variants)[kArmJoints][kMaxTurnVariants], const int (&variant_count)[kArmJoints]) {
+                    int count = out.count;
+                    const bool listed = list_variants<0>(variants, variant_count, prototype, out, count,
+                                                         SolutionTurns{branch_number++, {}});
+                    out.count = count;
+                    return listed;
                   });
 }
 

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+#include <random>
+
 #include "core/pose.hpp"
 #include "test_support.hpp"
 
@@ -84,6 +88,41 @@ TEST(kinematics, WrapToPi) {
   EXPECT_DOUBLE_EQ(wrap_to_pi(-kPi), kPi);
   EXPECT_NEAR(wrap_to_pi(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
   EXPECT_NEAR(wrap_to_pi(-7.0), -7.0 + 2 * kPi, 1e-12);
+}
+
+// lowest_turn_from's shortcuts within two turns of the bound give the division's result bit for
+// bit; values drawn up to three turns either side, and next to each shortcut's edges.
+TEST(kinematics, LowestTurnFromEqualsTheDivisionBitForBit) {
+  const auto by_division = [](double q, double lower) { return q + kTwoPi * std::ceil((lower - q) / kTwoPi); };
+  std::mt19937_64 rng(45);
+  std::uniform_real_distribution<double> bound(-7.0, 7.0), offset(-3.0 * kTwoPi, 3.0 * kTwoPi);
+  long checked = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double lower = bound(rng);
+    double q = lower + offset(rng);
+    if (n % 4 == 1) q = lower + kTwoPi * std::round(offset(rng) / kTwoPi) * (1.0 + 1e-12 * (n % 3 - 1));
+    if (n % 4 == 2) q = std::nextafter(lower + kTwoPi * std::round(offset(rng) / kTwoPi), n % 8 < 4 ? -10.0 : 10.0);
+    const double a = lowest_turn_from(q, lower), b = by_division(q, lower);
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "q " << q << " lower " << lower;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200000);
+}
+
+TEST(kinematics, WrapToPiTakesTheLoopsStepsForAnyAngle) {
+  const auto by_loops = [](double angle) {
+    while (angle > kPi) angle -= kTwoPi;
+    while (angle <= -kPi) angle += kTwoPi;
+    return angle;
+  };
+  std::mt19937_64 rng(46);
+  std::uniform_real_distribution<double> angle(-5.0 * kPi, 5.0 * kPi);
+  for (int n = 0; n < 100000; ++n) {
+    double a = angle(rng);
+    if (n % 3 == 1) a = std::nextafter(kPi * std::round(a / kPi), n % 2 ? 10.0 : -10.0);
+    const double got = wrap_to_pi(a), want = by_loops(a);
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << a;
+  }
 }
 
 }  // namespace

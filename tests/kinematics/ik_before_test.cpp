@@ -1,7 +1,8 @@
-// The closed form shares its trigonometry between branches (stages/kinematics/analytic.cpp);
-// every solution must still be the one the former, branch-by-branch evaluation gave, bit for
-// bit, since every figure of a result depends on them. The former implementation is kept in
-// bench/reference/ for the kinematics benchmark's side-by-side.
+// The closed form takes its sines and cosines from the vectors it solves with rather than from
+// the angles (stages/kinematics/analytic.cpp), shares what branches have in common and leaves
+// unusable branches unfinished; every solution must still be the one the former, angle-by-angle
+// evaluation gave, to 1e-12 rad, in the same order and with the same turn variants. The former
+// implementation is kept in bench/reference/ for the kinematics benchmark's side-by-side.
 
 #include <gtest/gtest.h>
 
@@ -20,6 +21,41 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// How far apart the former closed form's solutions may lie (rad): rounding, the solutions'
+// own accuracy being about 1e-12.
+constexpr double kAgreement = 1e-12;
+
+// Below this |sin θ5| the wrist is near its singularity: an error ε in the rotation moves θ4 and
+// θ6 by about ε / |sin θ5| in opposite directions, so only their sum or difference is
+// determined to kAgreement, and two solutions are compared by the flange pose they reach.
+constexpr double kRegularWrist = 1e-3;
+
+double angular_distance(double a, double b) { return std::fabs(std::remainder(a - b, kTwoPi)); }
+
+// Whether two solutions of one pose agree (joint values compared modulo 2π when `modulo_turns`):
+// every joint to kAgreement where the wrist is regular; near its singularity joints 0, 1, 2
+// and 4 to kAgreement, and both reach the same flange pose to kAgreement.
+::testing::AssertionResult same_solution(const AnalyticModel& model, const ArmJoints& a, const ArmJoints& b,
+                                         bool modulo_turns) {
+  const auto distance = [&](std::size_t j) { return modulo_turns ? angular_distance(a[j], b[j]) : std::fabs(a[j] - b[j]); };
+  const double theta5 = model_signs(model)[4] * a[4] - model_offsets(model)[4];
+  const bool regular = std::fabs(std::sin(theta5)) >= kRegularWrist;
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    if (!regular && (j == 3 || j == 5)) continue;
+    if (!(distance(j) <= kAgreement))
+      return ::testing::AssertionFailure() << "joint " << j << ": " << a[j] << " against " << b[j];
+  }
+  if (!regular) {
+    const Eigen::Isometry3d pa = analytic_forward(model, a), pb = analytic_forward(model, b);
+    const double position = (pa.translation() - pb.translation()).norm();
+    const double rotation = (pa.linear().transpose() * pb.linear() - Eigen::Matrix3d::Identity()).norm();
+    if (!(position <= kAgreement && rotation <= kAgreement))
+      return ::testing::AssertionFailure() << "near the wrist singularity the poses differ by " << position
+                                           << " m and " << rotation;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // Compares both closed forms on `pose`; returns the number of branches.
 int expect_same_branches(const OpwModel& m, const Eigen::Isometry3d& pose, const char* what) {
   AnalyticSolutions now, before;
@@ -27,12 +63,11 @@ int expect_same_branches(const OpwModel& m, const Eigen::Isometry3d& pose, const
   reference::opw_inverse_before(m, pose, before);
   EXPECT_EQ(now.count, before.count) << what;
   for (int s = 0; s < std::min(now.count, before.count); ++s) {
-    for (std::size_t j = 0; j < kArmJoints; ++j) {
-      const double a = now.q[static_cast<std::size_t>(s)][j], b = before.q[static_cast<std::size_t>(s)][j];
-      if (!same_bits(a, b)) {
-        ADD_FAILURE() << what << ": branch " << s << " joint " << j << ": " << a << " against " << b;
-        return now.count;
-      }
+    const auto same = same_solution(AnalyticModel(m), now.q[static_cast<std::size_t>(s)],
+                                    before.q[static_cast<std::size_t>(s)], true);
+    if (!same) {
+      ADD_FAILURE() << what << ": branch " << s << ": " << same.message();
+      return now.count;
     }
   }
   return now.count;
@@ -66,7 +101,7 @@ void compare_on(const OpwModel& m, std::uint64_t seed, int samples, const char* 
   EXPECT_GT(branches, 4L * samples) << what;  // most poses have several branches
 }
 
-TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
+TEST(kinematics, ClosedFormGivesTheFormerBranches) {
   for (const char* name : {"abb_irb2400_10", "kuka_kr6_r700_sixx"}) {
     compare_on(std::get<OpwModel>(test::shipped(name).analytic_model()), 41, 100000, name);
   }
@@ -77,7 +112,7 @@ TEST(kinematics, SharedTrigonometryGivesTheFormerBranchesBitForBit) {
   compare_on(lateral, 42, 100000, "opw with b");
 }
 
-TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
+TEST(kinematics, AllSolutionsIkGivesTheFormerSolutions) {
   auto now = std::make_unique<IkSolutions>(), before = std::make_unique<IkSolutions>();
   const Robot wide = pipegrasp::test::ur10e_with_three_turns();  // lists truncated
   int truncated = 0;
@@ -103,17 +138,20 @@ TEST(kinematics, AllSolutionsIkGivesTheFormerSolutionsBitForBit) {
         const Joints& a = now->q[static_cast<std::size_t>(s)];
         const Joints& b = before->q[static_cast<std::size_t>(s)];
         ASSERT_EQ(a.size(), b.size()) << name;
-        for (std::size_t j = 0; j < a.size(); ++j) ASSERT_TRUE(same_bits(a[j], b[j])) << name << " solution " << s;
+        ASSERT_TRUE(same_solution(r.analytic_model(), a.arm(), b.arm(), false)) << name << " solution " << s;
+        for (std::size_t j = kArmJoints; j < a.size(); ++j) ASSERT_TRUE(same_bits(a[j], b[j])) << name;
       }
     }
   }
   EXPECT_GT(truncated, 1000);  // the wide UR10e's every pose
 }
 
-// Solving within ranges of joints 0–2 gives the full solve's branches whose joints 0–2 fit the
-// ranges, in order and bit for bit, and accounts for each other branch by a skipped entry that
-// agrees with it on the joints it has. Ranges drawn at random, half of them with a bound on
-// a value some branch takes, so that rounding decides.
+// Solving within ranges of joints 0–2 and 4 gives the full solve's branches whose joints 0–2 fit
+// the ranges and whose joint 4 does in one of the two wrist branches of their arm configuration
+// (those alike on joints 0–2), in order and bit for bit, and accounts for each other branch by a
+// skipped entry that agrees with it on the joints it has. Ranges drawn at random, half of them
+// with a bound on a value some branch takes, so that rounding decides; joint 4 unbounded in a
+// quarter of the solves.
 TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
   OpwModel lateral;
   lateral.geometry = {0.15, -0.11, 0.07, 0.5, 0.6, 0.65, 0.1};
@@ -124,7 +162,7 @@ TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
     models.push_back(std::get<OpwModel>(test::shipped(name).analytic_model()));
   std::mt19937_64 rng(44);
   std::uniform_real_distribution<double> angle(-kPi, kPi), width(0.0, kTwoPi);
-  long kept = 0, skipped = 0;
+  long kept = 0, skipped = 0, bent_outside = 0;
   for (const OpwModel& m : models) {
     const AnalyticModel model(m);
     for (int n = 0; n < 20000; ++n) {
@@ -140,6 +178,22 @@ TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
           ranges.lower[j] = full.q[static_cast<std::size_t>(n / 2 % full.count)][j];
         ranges.upper[j] = ranges.lower[j] + width(rng);
       }
+      if (n % 4 != 0) {
+        ranges.bend_lower = n % 2 == 1 && full.count > 0 ? full.q[static_cast<std::size_t>(n / 2 % full.count)][4] : angle(rng);
+        ranges.bend_upper = ranges.bend_lower + width(rng);
+      }
+      const auto bend_fits = [&](const ArmJoints& branch) {
+        return lowest_turn_from(branch[4], ranges.bend_lower) <= ranges.bend_upper;
+      };
+      // Whether some branch of the same arm configuration (alike on joints 0–2) fits on joint 4.
+      const auto arm_bends_within = [&](const double* arm) {
+        for (int t = 0; t < full.count; ++t) {
+          const ArmJoints& other = full.q[static_cast<std::size_t>(t)];
+          if (same_bits(other[0], arm[0]) && same_bits(other[1], arm[1]) && same_bits(other[2], arm[2]) && bend_fits(other))
+            return true;
+        }
+        return false;
+      };
       analytic_inverse(model, pose, ranges, within);
       int next = 0;  // the next of within's branches to be matched
       for (int s = 0; s < full.count; ++s) {
@@ -147,6 +201,7 @@ TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
         bool fits = true;
         for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j)
           fits = fits && lowest_turn_from(branch[j], ranges.lower[j]) <= ranges.upper[j];
+        fits = fits && arm_bends_within(branch.data());
         if (fits) {
           ASSERT_LT(next, within.count);
           const ArmJoints& got = within.q[static_cast<std::size_t>(next++)];
@@ -166,8 +221,15 @@ TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
       for (int u = 0; u < within.skipped_count; ++u) {
         const ArmJoints& entry = within.skipped[static_cast<std::size_t>(u)];
         bool outside = false;
-        for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j)
+        bool arm_known = true;
+        for (std::size_t j = 0; j < LeadingJointRanges::kJoints; ++j) {
+          arm_known = arm_known && !std::isnan(entry[j]);
           outside = outside || (!std::isnan(entry[j]) && !(lowest_turn_from(entry[j], ranges.lower[j]) <= ranges.upper[j]));
+        }
+        // An entry with joints 0–2 within their ranges stands for two wrist branches bent outside.
+        const bool bent = !outside && arm_known && !arm_bends_within(entry.data());
+        bent_outside += bent ? 1 : 0;
+        outside = outside || bent;
         ASSERT_TRUE(outside) << "skipped entry " << u;
         for (std::size_t j = LeadingJointRanges::kJoints; j < kArmJoints; ++j) ASSERT_TRUE(std::isnan(entry[j]));
       }
@@ -177,6 +239,7 @@ TEST(kinematics, SolvingWithinRangesLeavesOutOnlyTheBranchesItReports) {
   }
   EXPECT_GT(kept, 10000L);
   EXPECT_GT(skipped, 10000L);
+  EXPECT_GT(bent_outside, 1000L);
 }
 
 }  // namespace
