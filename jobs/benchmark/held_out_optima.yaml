@@ -2,13 +2,13 @@
 # tuned on, for checking it away from the paper's pipes and seeds:
 #   build/pipegrasp bench paper --orders jobs/nightly --optima jobs/benchmark/held_out_optima.yaml \
 #     --pipes elbow-kr6-bench,pipe1-kuka --algorithms bees --strategies str3,str4 --first-seed 101 --no-single-ik
-# Recorded as jobs/benchmark/known_optima.yaml records the paper pipes', with evaluator version 2, by
+# Recorded as jobs/benchmark/known_optima.yaml records the paper pipes', with evaluator version 3, by
 #   build/pipegrasp run jobs/nightly/<order> --algo exhaustive --cache off --threads 2
-# (6.3 s and 86 s on 2 cores). Both check approaches (approach.checked, the default).
+# (1.6 s and 14 s on 2 cores). Both check approaches (approach.checked, the default).
 optima:
   - order: elbow-kr6-bench.yaml
     id: elbow-kr6-bench
-    grasp: "S1:99:-63:180"
+    grasp: "S1:99:-63:0"
     total: 4.045135813748963
     grid_size: 239760
     reachable: 124206
@@ -17,7 +17,7 @@ optima:
   - order: pipe1-kuka.yaml
     id: pipe1-kuka
     grasp: "S3:38:178:0"
-    total: 7.304361163803596
+    total: 7.304361163803594
     grid_size: 904320
     reachable: 501894
     near_optimal_count: 8

@@ -1,8 +1,8 @@
 # Certified optima of the paper's three pipes in the FIAB cell: the known optima the
 # benchmark measures success against (within 0.1% of `total`). Produced with evaluator
-# version 2 by
-#   build/pipegrasp run jobs/pipeN.yaml --algo exhaustive --cache off
-# which searches the whole 1 mm x 1 deg x {0, 180} grid (about 8 s, 8 s and 25 s on 2 cores).
+# version 3 by
+#   build/pipegrasp run jobs/pipeN.yaml --algo exhaustive --cache off --threads 2
+# which searches the whole 1 mm x 1 deg x {0, 180} grid (5.2 s, 5.0 s and 7.0 s on 2 cores).
 # `near_optimal` describes the grasps within 0.1% of the optimum (near_optimal_count of them,
 # in theta = 0/180 pairs: the gripper is symmetric): each set is one neighbourhood. `survey`
 # is from `--survey` (every reachable grasp evaluated in full).
@@ -10,7 +10,7 @@ optima:
   - order: pipe1.yaml
     id: pipe1-fiab
     grasp: "S3:49:-152:0"
-    total: 6.221723501984922
+    total: 6.22172350198492
     grid_size: 904320
     reachable: 263200
     near_optimal_count: 322
@@ -19,7 +19,7 @@ optima:
   - order: pipe2.yaml
     id: pipe2-fiab
     grasp: "S4:30:163:0"
-    total: 7.090170107719506
+    total: 7.090170107719507
     grid_size: 795600
     reachable: 251334
     near_optimal_count: 372
@@ -28,7 +28,7 @@ optima:
   - order: pipe3.yaml
     id: pipe3-fiab
     grasp: "S7:26:-177:0"
-    total: 10.673933952802804
+    total: 10.673933952802805
     grid_size: 1049760
     reachable: 274360
     near_optimal_count: 6
