@@ -2,7 +2,7 @@
 # benchmark measures success against (within 0.1% of `total`). Produced with evaluator
 # version 3 by
 #   build/pipegrasp run jobs/pipeN.yaml --algo exhaustive --cache off --threads 2
-# which searches the whole 1 mm x 1 deg x {0, 180} grid (5.2 s, 5.0 s and 7.0 s on 2 cores).
+# which searches the whole 1 mm x 1 deg x {0, 180} grid (4.0 s, 3.9 s and 6.3 s on 2 cores).
 # `near_optimal` describes the grasps within 0.1% of the optimum (near_optimal_count of them,
 # in theta = 0/180 pairs: the gripper is symmetric): each set is one neighbourhood. `survey`
 # is from `--survey` (every reachable grasp evaluated in full).
