@@ -73,11 +73,6 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
                        const std::vector<Site>& sites, Random& random, detail::Run& run,
                        std::vector<Candidate>& candidates, std::vector<double>& cutoffs,
                        std::vector<std::size_t>& recruits_begin) {
-  std::unordered_set<std::uint64_t> taken;  // generated in this iteration
-  auto fresh = [&](const frame::GridGrasp& g) {
-    const std::uint64_t index = grid.index_of(g);
-    return !run.scored(index) && !taken.contains(index);
-  };
   // Slot groups: one per site, then the scouts.
   const std::size_t scouts = sites.size();
   std::vector<std::vector<frame::GridGrasp>> chosen(sites.size() + 1);
@@ -87,6 +82,14 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
     wanted[s] = static_cast<std::size_t>(static_cast<int>(s) < b.ne ? b.nre : b.nrb);
     cutoff[s] = detail::cutoff_beating(sites[s].score);
   }
+  std::unordered_set<std::uint64_t> taken;  // generated in this iteration
+  // Group s takes g while it has fewer than `room` grasps, if g may matter and is new.
+  auto take = [&](std::size_t s, const frame::GridGrasp& g, double bound, std::size_t room) {
+    const std::uint64_t index = grid.index_of(g);
+    if (chosen[s].size() == room || !may_beat(bound, cutoff[s]) || run.scored(index) || taken.contains(index)) return;
+    taken.insert(index);
+    chosen[s].push_back(g);
+  };
 
   if (!sites.empty() && b.ne > 0 && sites[0].score.feasible()) {
     std::vector<frame::GridGrasp> ring;
@@ -106,11 +109,7 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
       return grid.index_of(ring[x]) < grid.index_of(ring[y]);
     });
     const std::size_t ring_slots = (wanted[0] + 1) / 2;
-    for (std::size_t i : order) {
-      if (chosen[0].size() == ring_slots || !may_beat(bounds[i], cutoff[0]) || !fresh(ring[i])) continue;
-      taken.insert(grid.index_of(ring[i]));
-      chosen[0].push_back(ring[i]);
-    }
+    for (std::size_t i : order) take(0, ring[i], bounds[i], ring_slots);
   }
 
   // Rounds of one draw per empty slot of the groups in [first, last).
@@ -127,12 +126,7 @@ void bounded_iteration(const frame::PipeFrame& frame, const frame::GraspGrid& gr
       }
       if (pool.empty()) return;
       const std::vector<double> bounds = run.bounds(pool);
-      for (std::size_t i = 0; i < pool.size(); ++i) {
-        const std::size_t s = owner[i];
-        if (chosen[s].size() == wanted[s] || !may_beat(bounds[i], cutoff[s]) || !fresh(pool[i])) continue;
-        taken.insert(grid.index_of(pool[i]));
-        chosen[s].push_back(pool[i]);
-      }
+      for (std::size_t i = 0; i < pool.size(); ++i) take(owner[i], pool[i], bounds[i], wanted[owner[i]]);
     }
   };
   draw_rounds(0, scouts, kRecruitDraws);
