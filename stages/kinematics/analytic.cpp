@@ -115,7 +115,7 @@ void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoi
   };
   const Eigen::Vector3d w0 = wrist_frame(r.col(0)), w2 = wrist_frame(r.col(2));
   const double s5_squared = w2.x() * w2.x() + w2.y() * w2.y(), s5 = std::sqrt(s5_squared);
-  const double t5 = std::atan2(s5, w2.z());
+  const double t5 = arc_tangent(s5, w2.z());
   if (ranges) {
     const auto bend_usable = [&](double theta5) {
       return lowest_turn_from(joint_value(m, 4, theta5), ranges->bend_lower) <= ranges->bend_upper;
@@ -126,15 +126,15 @@ void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoi
     }
   }
   const bool regular = s5 > kWristSingular;
-  const double t4 = regular ? std::atan2(w2.y(), w2.x()) : 0.0;
+  const double t4 = regular ? arc_tangent(w2.y(), w2.x()) : 0.0;
   // θ6 from the residual Rz(θ6) = Ry(−θ5) Rz(−θ4) R_ce rather than from w(2,0), w(2,1): near the
   // singularity θ4 is ill-conditioned, and the residual makes θ6 absorb its error exactly. With
   // cos θ4, sin θ4 as (w02, w12) / s5 and cos θ5, sin θ5 as (w22, s5) (a unit vector up to
   // rounding), both of atan2's arguments scaled by s5 > 0, which leaves the angle and saves the
   // divisions; at the singularity θ4 = 0.
-  const double t6 = regular ? std::atan2(w2.x() * w0.y() - w2.y() * w0.x(),
+  const double t6 = regular ? arc_tangent(w2.x() * w0.y() - w2.y() * w0.x(),
                                          w2.z() * (w2.x() * w0.x() + w2.y() * w0.y()) - s5_squared * w0.z())
-                            : std::atan2(w0.y(), w2.z() * w0.x() - s5 * w0.z());
+                            : arc_tangent(w0.y(), w2.z() * w0.x() - s5 * w0.z());
   emit_wrist(m, arm_q, t4, t5, t6, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
   emit_wrist(m, arm_q, t4 + kPi, -t5, t6 + kPi, out);
@@ -184,11 +184,11 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
     n2 = 0.0;
   }
   const double n = std::sqrt(n2);
-  const double phi = std::atan2(c.y(), c.x());
+  const double phi = arc_tangent(c.y(), c.x());
   // Branch i: the arm plane faces the wrist centre; branch ii: it reaches over backwards.
   const bool no_lateral_offset = p.b == 0.0 && !std::signbit(p.b);
-  const double theta1[2] = {no_lateral_offset ? phi : phi - std::atan2(p.b, n),
-                            no_lateral_offset ? phi - kPi : phi - std::atan2(p.b, -n)};
+  const double theta1[2] = {no_lateral_offset ? phi : phi - arc_tangent(p.b, n),
+                            no_lateral_offset ? phi - kPi : phi - arc_tangent(p.b, -n)};
   const double ux[2] = {n - p.a1, -n - p.a1};
   const double uz = c.z() - p.c1;
   const ElbowConstants& elbow_constants = elbow_constants_of(p);
@@ -219,9 +219,9 @@ void inverse(const OpwModel& m, const Eigen::Isometry3d& pose, AnalyticSolutions
     if (!elbow_usable[0] && !elbow_usable[1]) continue;
     // sin δ from cos δ; (1 − x)(1 + x) keeps its digits where δ is small.
     const Direction delta{cos_delta, std::sqrt((1.0 - cos_delta) * (1.0 + cos_delta))};
-    const double reach_angle = std::atan2(ux[i], uz);
+    const double reach_angle = arc_tangent(ux[i], uz);
     const double elbow_x = p.c2 + k * delta.c, elbow_y = k * delta.s;
-    const double elbow = std::atan2(elbow_y, elbow_x);
+    const double elbow = arc_tangent(elbow_y, elbow_x);
     const double theta2[2] = {reach_angle - elbow, reach_angle + elbow};
     Direction shoulder{0, 0}, arm[2] = {{0, 0}, {0, 0}};  // of θ1 and of θ2 + θ3 per elbow branch
     bool directions_known = false;

@@ -84,6 +84,17 @@ struct LeadingJointRanges {
   double bend_upper = std::numeric_limits<double>::infinity();
 };
 
+/// atan2(y, x) as atan(y / x), turned by π when x is negative (or −0): glibc's atan takes about
+/// half the time of its atan2 (10 against 21 ns a call), and the closed forms spend most of
+/// their time on arc tangents. Within an ulp of std::atan2, with its quadrants and signed zeros;
+/// where y / x is NaN (both zero, both infinite, a NaN) it is std::atan2.
+inline double arc_tangent(double y, double x) noexcept {
+  const double ratio = y / x;
+  if (std::isnan(ratio)) return std::atan2(y, x);
+  const double angle = std::atan(ratio);
+  return std::signbit(x) ? angle + std::copysign(std::numbers::pi, y) : angle;
+}
+
 /// q + 2πk for the least integer k that puts it at or above `lower` (up to rounding; callers
 /// compare its result with their bound, so both must use this one function).
 inline double lowest_turn_from(double q, double lower) noexcept {

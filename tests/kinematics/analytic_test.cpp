@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "core/pose.hpp"
@@ -107,6 +108,36 @@ TEST(kinematics, LowestTurnFromEqualsTheDivisionBitForBit) {
     ++checked;
   }
   EXPECT_EQ(checked, 200000);
+}
+
+// arc_tangent is std::atan2 to an ulp, over every quadrant and magnitudes from 1e-300 to 1e300,
+// with its signed zeros; zeros with zeros, infinities and NaN exactly as std::atan2.
+TEST(kinematics, ArcTangentIsAtan2ToAnUlp) {
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-300.0, 300.0);
+  for (int n = 0; n < 2000000; ++n) {
+    double x = unit(rng), y = unit(rng);
+    if (n % 4 == 1) {
+      x *= std::pow(10.0, exponent(rng));
+      y *= std::pow(10.0, exponent(rng));
+    }
+    if (n % 16 == 2) x = n % 32 == 2 ? -0.0 : 0.0;
+    if (n % 16 == 3) y = n % 32 == 3 ? -0.0 : 0.0;
+    const double got = arc_tangent(y, x), want = std::atan2(y, x);
+    ASSERT_EQ(std::signbit(got), std::signbit(want)) << y << ", " << x;
+    const double ulp = std::nextafter(std::fabs(want), 10.0) - std::fabs(want);
+    ASSERT_LE(std::fabs(got - want), ulp) << y << ", " << x;
+  }
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double y : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
+    for (const double x : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
+      if (!(std::isinf(x) || std::isinf(y) || (x == 0.0 && y == 0.0))) continue;
+      const double got = arc_tangent(y, x), want = std::atan2(y, x);
+      EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << y << ", " << x;
+    }
+  }
+  EXPECT_TRUE(std::isnan(arc_tangent(nan, 1.0)));
+  EXPECT_TRUE(std::isnan(arc_tangent(1.0, nan)));
 }
 
 TEST(kinematics, WrapToPiTakesTheLoopsStepsForAnyAngle) {
