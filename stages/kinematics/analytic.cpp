@@ -45,11 +45,10 @@ void emit(const Model& m, const double (&theta)[kArmJoints], AnalyticSolutions& 
   if (out.count < AnalyticSolutions::kCapacity) out.q[out.count++] = q;
 }
 
-// As emit, for a branch whose joints 0–2 (finite) are known and θ4, θ5, θ6 are given.
-void emit_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], double t4, double t5, double t6,
+// As emit, for a branch whose joints 0–2 (finite) and 4 are known and θ4, θ6 are given.
+void emit_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoints], double t4, double q4, double t6,
                 AnalyticSolutions& out) {
-  const ArmJoints q = {arm_q[0], arm_q[1], arm_q[2], joint_value(m, 3, t4), joint_value(m, 4, t5),
-                       joint_value(m, 5, t6)};
+  const ArmJoints q = {arm_q[0], arm_q[1], arm_q[2], joint_value(m, 3, t4), q4, joint_value(m, 5, t6)};
   if (!(std::isfinite(q[3]) && std::isfinite(q[4]) && std::isfinite(q[5]))) return;
   if (out.count < AnalyticSolutions::kCapacity) out.q[out.count++] = q;
 }
@@ -116,11 +115,10 @@ void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoi
   const Eigen::Vector3d w0 = wrist_frame(r.col(0)), w2 = wrist_frame(r.col(2));
   const double s5_squared = w2.x() * w2.x() + w2.y() * w2.y(), s5 = std::sqrt(s5_squared);
   const double t5 = arc_tangent(s5, w2.z());
+  const double q4[2] = {joint_value(m, 4, t5), joint_value(m, 4, -t5)};  // of both wrist branches
   if (ranges) {
-    const auto bend_usable = [&](double theta5) {
-      return lowest_turn_from(joint_value(m, 4, theta5), ranges->bend_lower) <= ranges->bend_upper;
-    };
-    if (!bend_usable(t5) && !bend_usable(-t5)) {
+    const auto bend_usable = [&](double q) { return lowest_turn_from(q, ranges->bend_lower) <= ranges->bend_upper; };
+    if (!bend_usable(q4[0]) && !bend_usable(q4[1])) {
       skip(arm_q, out);
       return;
     }
@@ -135,9 +133,9 @@ void opw_wrist(const OpwModel& m, const double (&arm_q)[LeadingJointRanges::kJoi
   const double t6 = regular ? arc_tangent(w2.x() * w0.y() - w2.y() * w0.x(),
                                          w2.z() * (w2.x() * w0.x() + w2.y() * w0.y()) - s5_squared * w0.z())
                             : arc_tangent(w0.y(), w2.z() * w0.x() - s5 * w0.z());
-  emit_wrist(m, arm_q, t4, t5, t6, out);
+  emit_wrist(m, arm_q, t4, q4[0], t6, out);
   // The flipped wrist: Rz(θ4+π) Ry(−θ5) Rz(θ6+π) is the same rotation.
-  emit_wrist(m, arm_q, t4 + kPi, -t5, t6 + kPi, out);
+  emit_wrist(m, arm_q, t4 + kPi, q4[1], t6 + kPi, out);
 }
 
 // The branches share what they can: the shoulder's and the elbow's angles and directions per

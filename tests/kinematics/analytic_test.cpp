@@ -111,7 +111,8 @@ TEST(kinematics, LowestTurnFromEqualsTheDivisionBitForBit) {
 }
 
 // arc_tangent is std::atan2 to an ulp, over every quadrant and magnitudes from 1e-300 to 1e300,
-// with its signed zeros; zeros with zeros, infinities and NaN exactly as std::atan2.
+// with its signed zeros; zeros, infinities and NaN exactly as std::atan2 (x = ±0 takes the
+// complement of atan(x / y), y = ±0 the ratio).
 TEST(kinematics, ArcTangentIsAtan2ToAnUlp) {
   std::mt19937_64 rng(47);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-300.0, 300.0);
@@ -131,7 +132,7 @@ TEST(kinematics, ArcTangentIsAtan2ToAnUlp) {
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   for (const double y : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
     for (const double x : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
-      if (!(std::isinf(x) || std::isinf(y) || (x == 0.0 && y == 0.0))) continue;
+      if (!(std::isinf(x) || std::isinf(y) || x == 0.0 || y == 0.0)) continue;
       const double got = arc_tangent(y, x), want = std::atan2(y, x);
       EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << y << ", " << x;
     }
