@@ -10,7 +10,7 @@
 optima:
   - order: pipe1-transfer.yaml
     id: pipe1-transfer
-    grasp: "S1:80:-50:0"
+    grasp: "S1:80:-50:180"
     total: 17.036076271577098
     grid_size: 9432
     reachable: 7418

@@ -40,7 +40,10 @@ trajectory:
 grid: {len_step_mm: 10, phi_step_deg: 10}
 objective:
   ahp: [[1, 6, 2], ["1/6", 1, "1/4"], ["1/2", 4, 1]]
-optimiser: {algorithm: bees, strategy: str3, seed: 1}
+# Str4 rather than the paper's Str3: the optimum's theta = 0 twin (the same total in exact
+# arithmetic) is infeasible, its move from home to the pre-grasp passing the fixture table inside
+# the safety distance, and Str3's seed 1 ends 0.16% above the optimum (S1:70:-50:0).
+optimiser: {algorithm: bees, strategy: str4, seed: 1}
 collision: {safety_distance_mm: 10, max_joint_step_deg: 1}
 fea: {max_element_mm: 25}
 carriage: {free: {}}

@@ -46,7 +46,8 @@ namespace pipegrasp::evaluate {
 /// key, so stale cached evaluations can never be reused.
 /// 2: approach and retreat checks count in Cost(C).
 /// 3: the OPW closed form's sines and cosines from its vectors (solutions differ by rounding).
-inline constexpr int kEvaluatorVersion = 3;
+/// 4: the OPW closed form's arc tangents from glibc's atan (solutions differ by rounding).
+inline constexpr int kEvaluatorVersion = 4;
 
 /// The format byte of evaluation records; part of the evaluations' cache key.
 inline constexpr std::uint8_t kEvaluationRecordFormat = 2;

@@ -154,7 +154,7 @@ TEST_F(NightlyPrograms, EveryRobotWritesItsVendorsProgramAndTheReadersAgreeWithT
     }
     const std::string order_id = result["order"];
     if (order_id == "pipe1-transfer" || order_id == "pipe1-transfer-kuka") {
-      // The Bees Algorithm (Str3, the order's seed) reaches the transfer's certified optimum.
+      // The Bees Algorithm (the order's strategy and seed) reaches the transfer's certified optimum.
       const YAML::Node known = YAML::LoadFile(std::string(PIPEGRASP_SOURCE_DIR) + "/jobs/benchmark/known_transfer_optima.yaml");
       bool recorded = false;
       for (const auto& optimum : known["optima"]) {

@@ -151,8 +151,8 @@ TEST(WrappedSearch, LowerBoundWithTruncatedIkListsEqualsTheDenseBound) {
 TEST(Rail, TheTransferNeedsTheCarriageToTravel) {
   Pipe1 transfer("jobs/nightly/pipe1-transfer.yaml");
   ASSERT_TRUE(transfer.order.carriage.free);
-  const frame::GridGrasp optimum{0, 8, 13, 0};  // S1:80:-50:0 on the 10 mm × 10° grid
-  ASSERT_EQ(transfer.problem->grid().label(transfer.problem->pipe(), optimum), "S1:80:-50:0");
+  const frame::GridGrasp optimum{0, 8, 13, 1};  // S1:80:-50:180 on the 10 mm × 10° grid
+  ASSERT_EQ(transfer.problem->grid().label(transfer.problem->pipe(), optimum), "S1:80:-50:180");
   EvaluationWorkspace free_workspace(*transfer.problem);
   GraspReport report;
   const Evaluation free = evaluate(*transfer.problem, free_workspace, optimum, {}, &report);
