@@ -1,8 +1,8 @@
 # Certified optima of the paper's three pipes in the FIAB cell: the known optima the
 # benchmark measures success against (within 0.1% of `total`). Produced with evaluator
-# version 3 by
+# version 4 by
 #   build/pipegrasp run jobs/pipeN.yaml --algo exhaustive --cache off --threads 2
-# which searches the whole 1 mm x 1 deg x {0, 180} grid (4.0 s, 3.9 s and 6.3 s on 2 cores).
+# which searches the whole 1 mm x 1 deg x {0, 180} grid (4.6 s, 4.4 s and 8.6 s on 2 cores).
 # `near_optimal` describes the grasps within 0.1% of the optimum (near_optimal_count of them,
 # in theta = 0/180 pairs: the gripper is symmetric): each set is one neighbourhood. `survey`
 # is from `--survey` (every reachable grasp evaluated in full).
@@ -10,7 +10,7 @@ optima:
   - order: pipe1.yaml
     id: pipe1-fiab
     grasp: "S3:49:-152:0"
-    total: 6.22172350198492
+    total: 6.221723501984921
     grid_size: 904320
     reachable: 263200
     near_optimal_count: 322
@@ -19,7 +19,7 @@ optima:
   - order: pipe2.yaml
     id: pipe2-fiab
     grasp: "S4:30:163:0"
-    total: 7.090170107719507
+    total: 7.090170107719508
     grid_size: 795600
     reachable: 251334
     near_optimal_count: 372
