@@ -152,6 +152,7 @@ TEST(kinematics, WrapToPiTakesTheLoopsStepsForAnyAngle) {
   for (int n = 0; n < 100000; ++n) {
     double a = angle(rng);
     if (n % 3 == 1) a = std::nextafter(kPi * std::round(a / kPi), n % 2 ? 10.0 : -10.0);
+    if (n % 1000 == 2) a = n % 2000 == 2 ? -0.0 : 0.0;
     const double got = wrap_to_pi(a), want = by_loops(a);
     ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << a;
   }
