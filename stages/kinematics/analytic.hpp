@@ -87,8 +87,8 @@ struct LeadingJointRanges {
 /// atan2(y, x) from glibc's atan, which takes about half the time of its atan2 (10 against 21
 /// ns a call; the closed forms spend most of their time on arc tangents): atan(y / x), turned by
 /// π when x is negative (or −0), and where |y| > |x| the complement ±π/2 − atan(x / y), so that
-/// atan's argument stays within [−1, 1], where it takes one path (mixed magnitudes cost it a
-/// sixth more). Within an ulp of std::atan2, with its quadrants and signed zeros; where y / x is
+/// atan's argument stays within [−1, 1], where it takes one path (over mixed magnitudes 18
+/// against 15 ns a value). Within an ulp of std::atan2, with its quadrants and signed zeros; where y / x is
 /// NaN (both zero, both infinite, a NaN) it is std::atan2.
 inline double arc_tangent(double y, double x) noexcept {
   if (std::fabs(y) > std::fabs(x)) return std::copysign(std::numbers::pi / 2, y) - std::atan(x / y);
